@@ -24,6 +24,7 @@ struct HostSettings {
     std::uint32_t shadow_steps = 128;        // steps of a shadow ray
     float shadow_distance_m = 400.0f;        // view distance the 4 cascades cover
     float max_distance_m = 4000.0f;          // rays end here (sky beyond)
+    std::uint32_t sky_steps = 40;            // sky pass: march steps per sky pixel and light
 };
 HostSettings host_settings(Quality quality);
 
@@ -59,6 +60,12 @@ public:
     // With an atmosphere, Brume's sky pass (sky and aerial perspective) runs after the
     // lighting; a host that composites the sky itself turns it off.
     void set_sky_pass(bool enabled);
+    // How the sky pass lights sky pixels: marched per pixel with the exact sun-view
+    // azimuth (the default), or from the atmosphere's 3D tables, which hold the mean over
+    // azimuths (Elek 2009): cheaper, but 10% off towards and away from a sun 5 degrees up
+    // and 3x in twilight (docs/pipeline.md).
+    enum class SkyScattering { marched, tables };
+    void set_sky_scattering(SkyScattering scattering);
 
     const CameraState& camera() const;
     const CameraState& previous_camera() const;

@@ -53,11 +53,27 @@ void main() {
         imageStore(color, pixel, vec4(min(surface * transmittance + in_scatter, vec3(65504.0f)), 1.0f));
         return;
     }
-    vec3 L = atmosphere_sky_seen_from(atm, p, dir, vec3(sky.sun_direction),
-                                      vec3(sky.sun_illuminance), sky.sun_direction.w);
-    if (sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f)
-        L += atmosphere_sky_seen_from(atm, p, dir, vec3(sky.moon_direction),
-                                      vec3(sky.moon_illuminance), sky.moon_direction.w);
+    // Sky: scattered light of all orders, marched along the ray with the exact azimuth
+    // (sky steps > 0) or from the azimuth-mean tables; the moon's air is not shadowed by
+    // the scene (the cascades are the sun's).
+    uint sky_steps = uint(sky.cascade_params.z);
+    bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
+    vec3 L;
+    if (sky_steps > 0u) {
+        L = atmosphere_sky_seen_from_marched(atm, p, dir, vec3(sky.sun_direction),
+                                             vec3(sky.sun_illuminance), sky.sun_direction.w,
+                                             sky_steps, true);
+        if (moon)
+            L += atmosphere_sky_seen_from_marched(atm, p, dir, vec3(sky.moon_direction),
+                                                  vec3(sky.moon_illuminance),
+                                                  sky.moon_direction.w, sky_steps, false);
+    } else {
+        L = atmosphere_sky_seen_from(atm, p, dir, vec3(sky.sun_direction),
+                                     vec3(sky.sun_illuminance), sky.sun_direction.w);
+        if (moon)
+            L += atmosphere_sky_seen_from(atm, p, dir, vec3(sky.moon_direction),
+                                          vec3(sky.moon_illuminance), sky.moon_direction.w);
+    }
     // The sun's disk is ~1e9 cd/m^2, beyond the largest half float (65504) of the host's
     // colour target: clamp there, so that it saturates to white and never becomes Inf.
     imageStore(color, pixel, vec4(min(L, vec3(65504.0f)), 1.0f));

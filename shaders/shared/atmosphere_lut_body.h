@@ -322,11 +322,38 @@ vec3 atmosphere_sky_radiance(AtmosphereParams atm, float r, float mu, float mu_s
 //   vec3 br_sky_irradiance_lut(vec2 uv);
 // defined with the other BR_ATMOSPHERE_SCATTERING_LUT accessors.)
 //
+// What lies behind the air along (r, mu) with the light at (mu_s, nu), per unit of its
+// illuminance at the top of the atmosphere: below the horizon the planet's ground
+// (Bruneton 2017: Lambertian, lit by the light through the air and by the sky, seen
+// through the air); above it the light's disk (angular radius acos(cos_radius)) of uniform
+// radiance 1 / solid angle, dimmed by the transmittance, where the ray sees it.
+vec3 atmosphere_sky_background(AtmosphereParams atm, float r, float mu, float mu_s, float nu,
+                               float cos_radius) {
+    if (atmosphere_ray_intersects_ground(atm, r, mu)) {
+        float d = atmosphere_distance_to_ground(atm, r, mu);
+        float r_g = atm.radii.x;
+        float mu_s_g = atmosphere_clamp_cosine((r * mu_s + d * nu) / r_g);
+        vec3 irradiance = atmosphere_transmittance_to_sun(atm, r_g, mu_s_g) * max(mu_s_g, 0.0f) +
+                          br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r_g, mu_s_g));
+        return atmosphere_transmittance(atm, r, mu, d, true) * vec3(atm.ground_albedo) * BR_INV_PI *
+               irradiance;
+    }
+    if (nu > cos_radius) {
+        float solid_angle = BR_TWO_PI * (1.0f - cos_radius);
+        return (1.0f / solid_angle) *
+               atmosphere_transmittance_to_top(atm, atmosphere_clamp_radius(atm, r), mu);
+    }
+    return vec3(0.0f);
+}
+
 // Radiance of the sky seen from the scene position p along the unit direction dir, lit by
 // a directional light (unit direction l towards it, illuminance e at the top of the
 // atmosphere, disk of angular radius acos(cos_radius)): the scattered light of all orders
-// from the tables, plus the disk itself, of uniform radiance e / solid angle, dimmed by the
-// transmittance, where the ray sees it above the ground.
+// from the tables, plus the disk or the ground behind (atmosphere_sky_background). The
+// tables hold each integral's mean over the sun-view azimuth (Elek 2009), which is exact
+// for irradiance but not per direction: towards a sun near the horizon the far air is lit
+// longer than the mean says, away from it shorter (10% at a sun 5 degrees up, 3x in
+// twilight). atmosphere_sky_seen_from_marched has no such error.
 vec3 atmosphere_sky_seen_from(AtmosphereParams atm, vec3 p, vec3 dir, vec3 l, vec3 e,
                               float cos_radius) {
     float r;
@@ -335,24 +362,8 @@ vec3 atmosphere_sky_seen_from(AtmosphereParams atm, vec3 p, vec3 dir, vec3 l, ve
     vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
     float mu_s = atmosphere_clamp_cosine(dot(c, l) / length(c));
     float nu = atmosphere_clamp_cosine(dot(dir, l));
-    vec3 L = e * atmosphere_sky_radiance(atm, r, mu, mu_s, nu);
-    bool ground = atmosphere_ray_intersects_ground(atm, r, mu);
-    if (ground) {
-        // The planet's ground behind the air (Bruneton 2017): Lambertian, lit by the light
-        // through the air and by the sky, seen through the air.
-        float d = atmosphere_distance_to_ground(atm, r, mu);
-        float r_g = atm.radii.x;
-        float mu_s_g = atmosphere_clamp_cosine((r * mu_s + d * nu) / r_g);
-        vec3 irradiance = atmosphere_transmittance_to_sun(atm, r_g, mu_s_g) * max(mu_s_g, 0.0f) +
-                          br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r_g, mu_s_g));
-        L += e * atmosphere_transmittance(atm, r, mu, d, true) * vec3(atm.ground_albedo) *
-             BR_INV_PI * irradiance;
-    } else if (nu > cos_radius) {
-        float solid_angle = BR_TWO_PI * (1.0f - cos_radius);
-        L += e * (1.0f / solid_angle) *
-             atmosphere_transmittance_to_top(atm, atmosphere_clamp_radius(atm, r), mu);
-    }
-    return L;
+    return e * (atmosphere_sky_radiance(atm, r, mu, mu_s, nu) +
+                atmosphere_sky_background(atm, r, mu, mu_s, nu, cos_radius));
 }
 
 // Irradiance from the sky on a horizontal surface at r, the sun at mu_s, per unit of
@@ -392,17 +403,21 @@ vec3 atmosphere_sky_irradiance_texel(AtmosphereParams atm, vec2 uv, uint azimuth
 #endif
 
 #if defined(BR_ATMOSPHERE_AERIAL_PERSPECTIVE) && defined(BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT)
-// Aerial perspective: the air between an observer at the scene position p and a surface at
-// the distance t_surface along the unit direction dir, lit by a directional light (unit
-// direction l, illuminance e at the top of the atmosphere). Marched in `steps` segments
-// with the energy-conserving step at each midpoint: single scattering of the light
-// (Rayleigh and Mie phases), which the scene shadows through the includer's
+// The light the air scatters toward an observer at the scene position p looking along the
+// unit direction dir, over [0, t_end], lit by a directional light (unit direction l,
+// illuminance e at the top of the atmosphere): single scattering with the exact phase
+// angle and the light's zenith angle at each point (Rayleigh and Mie phases), plus the
+// orders >= 2 from Hillaire's table, which are diffuse. With `shadowed` the scene shadows
+// the single scattering through the includer's
 //   float br_light_visibility(vec3 p);   fraction of the light reaching scene point p
-// (so mountains cast their shadow into the air: no Mie halo through them), plus the
-// orders >= 2 from Hillaire's table, which are diffuse and left unshadowed. Returns the
-// in-scattered radiance; `transmittance` is the air's over the segment.
-vec3 atmosphere_aerial_perspective(AtmosphereParams atm, vec3 p, vec3 dir, float t_surface,
-                                   vec3 l, vec3 e, uint steps, BR_OUT(vec3) transmittance) {
+// (mountains cast their shadow into the air: no Mie halo through them). `steps` segments
+// with the energy-conserving step at each one's midpoint; `quadratic` puts the segment
+// ends at t_end (i / steps)^2, short near the observer where the air is densest, for the
+// sky's rays of hundreds of kilometres; otherwise uniform. Returns the in-scattered
+// radiance; `transmittance` is the air's over [0, t_end].
+vec3 atmosphere_in_scatter_march(AtmosphereParams atm, vec3 p, vec3 dir, float t_end, vec3 l,
+                                 vec3 e, uint steps, bool quadratic, bool shadowed,
+                                 BR_OUT(vec3) transmittance) {
     float r;
     float mu;
     atmosphere_r_mu_of(atm, p, dir, r, mu);
@@ -411,18 +426,23 @@ vec3 atmosphere_aerial_perspective(AtmosphereParams atm, vec3 p, vec3 dir, float
     float nu = atmosphere_clamp_cosine(dot(dir, l));
     float phase_r = rayleigh_phase(nu);
     float phase_m = atmosphere_mie_phase(atm, nu);
-    float dt = t_surface / float(steps);
+    float inv_steps = 1.0f / float(steps);
     vec3 L = vec3(0.0f);
     vec3 T = vec3(1.0f);
     for (uint s = 0u; s < steps; ++s) {
-        float t = (float(s) + 0.5f) * dt;
+        float x0 = float(s) * inv_steps;
+        float x1 = float(s + 1u) * inv_steps;
+        float xm = 0.5f * (x0 + x1);
+        float t = t_end * (quadratic ? xm * xm : xm);
+        float dt = t_end * (quadratic ? x1 * x1 - x0 * x0 : inv_steps);
         float h = atmosphere_altitude_along_ray(atm, r, mu, t);
         float r_t = atmosphere_radius_along_ray(atm, r, mu, t);
         float mu_s_t = atmosphere_clamp_cosine((r * mu_s + t * nu) / r_t);
         vec3 sigma_r;
         vec3 sigma_m;
         atmosphere_scattering_rayleigh_mie(atm, h, sigma_r, sigma_m);
-        vec3 sun = atmosphere_transmittance_to_sun(atm, r_t, mu_s_t) * br_light_visibility(p + dir * t);
+        vec3 sun = atmosphere_transmittance_to_sun(atm, r_t, mu_s_t);
+        if (shadowed) sun *= br_light_visibility(p + dir * t);
         vec3 S = e * ((sigma_r * phase_r + sigma_m * phase_m) * sun +
                       (sigma_r + sigma_m) * atmosphere_multiple_scattering(atm, r_t, mu_s_t));
         integrate_step(S, atmosphere_extinction(atm, h), dt, L, T);
@@ -430,4 +450,46 @@ vec3 atmosphere_aerial_perspective(AtmosphereParams atm, vec3 p, vec3 dir, float
     transmittance = T;
     return L;
 }
+
+// Aerial perspective: the air between the observer at p and a surface at the distance
+// t_surface along dir, uniform steps, the sun shadowed by the scene.
+vec3 atmosphere_aerial_perspective(AtmosphereParams atm, vec3 p, vec3 dir, float t_surface,
+                                   vec3 l, vec3 e, uint steps, BR_OUT(vec3) transmittance) {
+    return atmosphere_in_scatter_march(atm, p, dir, t_surface, l, e, steps, false, true,
+                                       transmittance);
+}
+
+#ifdef BR_ATMOSPHERE_SCATTERING_LUT
+// The sky seen from p along dir with the in-scatter marched along the ray (quadratic
+// steps to the ground or the top of the atmosphere; from above it, from where the ray
+// enters), the exact azimuth at every point instead of the tables' mean, plus the disk
+// or the ground behind. `shadowed`: the scene shadows the light (the sun's cascades).
+vec3 atmosphere_sky_seen_from_marched(AtmosphereParams atm, vec3 p, vec3 dir, vec3 l, vec3 e,
+                                      float cos_radius, uint steps, bool shadowed) {
+    float r;
+    float mu;
+    atmosphere_r_mu_of(atm, p, dir, r, mu);
+    vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
+    float mu_s = atmosphere_clamp_cosine(dot(c, l) / length(c));
+    float nu = atmosphere_clamp_cosine(dot(dir, l));
+    vec3 L = e * atmosphere_sky_background(atm, r, mu, mu_s, nu, cos_radius);
+    float t_entry = 0.0f;
+    float Rt = atm.radii.y;
+    if (r > Rt) {
+        float disc = atmosphere_top_discriminant(atm, r, mu);
+        if (mu >= 0.0f || disc < 0.0f) return L;  // the ray misses the atmosphere
+        t_entry = (r - Rt) * (r + Rt) / (sqrt(disc) - r * mu);
+        float r_in = Rt;
+        float mu_in = atmosphere_clamp_cosine((r * mu + t_entry) / Rt);
+        r = r_in;
+        mu = mu_in;
+    }
+    float t_end = atmosphere_distance_to_nearest_boundary(
+        atm, r, mu, atmosphere_ray_intersects_ground(atm, r, mu));
+    vec3 T;
+    L += atmosphere_in_scatter_march(atm, p + dir * t_entry, dir, t_end, l, e, steps, true,
+                                     shadowed, T);
+    return L;
+}
+#endif
 #endif

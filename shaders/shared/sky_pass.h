@@ -18,7 +18,8 @@ struct SkyConstants {
     vec4 camera_forward;    // xyz unit view axis; w near plane distance (m)
     vec4 cascade_center[4]; // the host's sun cascades (shared/shadow_cascades.h)
     vec4 cascade_far;       // view-axis distance where each cascade ends (m)
-    vec4 cascade_params;    // x resolution (texels); y aerial-perspective steps
+    vec4 cascade_params;    // x resolution (texels); y aerial-perspective steps;
+                            // z sky march steps (0: the sky from the 3D tables)
 };
 BR_STATIC_ASSERT_SIZE(SkyConstants, 64 + 13 * 16);
 

@@ -20,9 +20,13 @@ public:
     static constexpr std::uint32_t k_aerial_steps = 32;
 
     // Constants of one frame from the host's (camera, resolution, sun cascades) and the
-    // scene's sun and moon.
+    // scene's sun and moon. sky_steps > 0: sky pixels march the air with that many steps
+    // per light (quadratically spaced along rays of up to ~900 km, the exact sun-view
+    // azimuth at every point); 0: they read the 3D tables, which hold the mean over
+    // azimuths (Elek 2009): three texture reads instead of the march, but wrong towards
+    // and away from a low sun (docs/pipeline.md).
     static shd::SkyConstants constants(const shd::HostFrameConstants& host, const SunDesc& sun,
-                                       const MoonDesc& moon);
+                                       const MoonDesc& moon, std::uint32_t sky_steps);
 
     // depth: R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and written;
     // cascades: the host's R32_SFLOAT sun cascades (shared/shadow_cascades.h).

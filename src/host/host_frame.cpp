@@ -14,10 +14,10 @@ HostSettings host_settings(Quality quality) {
     // Shadow resolution and ray steps scale together: a ray that stops early leaves holes
     // at grazing angles no matter how fine the shadow map is.
     switch (quality) {
-        case Quality::low: return {256, 96, 64, 150.0f, 2000.0f};  // cascades: 4 x 256^2
-        case Quality::medium: return {384, 128, 96, 250.0f, 3000.0f};
-        case Quality::high: return {512, 192, 128, 400.0f, 4000.0f};
-        case Quality::ultra: return {1024, 256, 160, 600.0f, 6000.0f};
+        case Quality::low: return {256, 96, 64, 150.0f, 2000.0f, 24};  // cascades: 4 x 256^2
+        case Quality::medium: return {384, 128, 96, 250.0f, 3000.0f, 32};
+        case Quality::high: return {512, 192, 128, 400.0f, 4000.0f, 40};
+        case Quality::ultra: return {1024, 256, 160, 600.0f, 6000.0f, 64};
     }
     return {};
 }

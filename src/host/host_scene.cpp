@@ -126,7 +126,10 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     record_lighting_pass(rec, s, depth, color);
     if (s.atmosphere_luts && s.sky_pass_enabled) {
         s.sky_pass->record(rec, *s.atmosphere_luts,
-                           atmosphere::SkyPass::constants(s.constants, s.scene.sun, s.scene.moon),
+                           atmosphere::SkyPass::constants(s.constants, s.scene.sun, s.scene.moon,
+                                                          s.sky_scattering == HostScene::SkyScattering::tables
+                                                              ? 0u
+                                                              : s.settings.sky_steps),
                            depth, color, s.cascades);
     }
     for (gpu::Image* target : {targets.depth, targets.color})
@@ -138,6 +141,7 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
 }
 
 void HostScene::set_sky_pass(bool enabled) { state_->sky_pass_enabled = enabled; }
+void HostScene::set_sky_scattering(SkyScattering scattering) { state_->sky_scattering = scattering; }
 const CameraState& HostScene::camera() const { return state_->camera; }
 const CameraState& HostScene::previous_camera() const { return state_->previous_camera; }
 const HostSettings& HostScene::settings() const { return state_->settings; }

@@ -58,6 +58,7 @@ struct HostSceneState {
     std::unique_ptr<atmosphere::AtmosphereLuts> atmosphere_luts;
     std::unique_ptr<atmosphere::SkyPass> sky_pass;
     bool sky_pass_enabled = true;
+    HostScene::SkyScattering sky_scattering = HostScene::SkyScattering::marched;
 
     CameraState camera, previous_camera;
     bool has_previous = false;

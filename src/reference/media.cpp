@@ -184,8 +184,13 @@ std::vector<double> altitude_breaks(const AtmosphereLayer& l, const Ray& ray, do
     const glm::dvec3 closest = oc + ray.d * t_closest;
     const double b2 = glm::dot(closest, closest);
     if (t_closest > t0 && t_closest < t1) t.push_back(t_closest);
+    // Only the multiples of `step` between the piece's lowest and highest altitude can be
+    // crossed in it.
+    const double h_lo = l.altitude(ray.at(std::clamp(t_closest, t0, t1)));
+    const double h_hi = std::min(ceiling, std::max(l.altitude(ray.at(t0)),
+                                                   std::isfinite(t1) ? l.altitude(ray.at(t1)) : ceiling));
     std::vector<double> heights;
-    for (double h = 0.0; h <= ceiling; h += step) heights.push_back(h);
+    for (double h = std::max(0.0, std::ceil(h_lo / step)) * step; h <= h_hi; h += step) heights.push_back(h);
     if (l.profile == AtmosphereLayer::Profile::tent)  // the tent's kinks are breaks too
         for (double h : {l.peak_altitude - l.half_width, l.peak_altitude, l.peak_altitude + l.half_width})
             heights.push_back(h);
@@ -444,31 +449,36 @@ const Phase& MediaSet::pick_phase(const glm::dvec3& p, int c, double u) const {
 
 double MediaSet::invert_optical_depth(const Ray& ray, double t0, double t1, int c,
                                       double tau) const {
-    if (optical_depth(ray, t0, t1, c) < tau) return k_inf;
-    // Bracket [lo, hi] with tau(lo) <= target <= tau(hi), finite even for t1 = inf.
-    double lo = t0, hi = t1;
-    if (hi == k_inf) {
-        double step = 1.0;
-        hi = t0 + step;
-        while (optical_depth(ray, t0, hi, c) < tau) {
-            lo = hi;
-            step *= 2.0;
-            hi = t0 + step;
+    // Walk the tracking segments (within each the density changes little: e^(1/4) for an
+    // atmosphere layer, 2x for height fog, constant in volumes), so each piece's optical
+    // depth is a short quadrature, then solve inside the piece that holds the target.
+    double acc = 0.0, end = t0;
+    for (const Segment& seg : segments(ray, t0, t1, c)) {
+        const double piece = optical_depth(ray, seg.t0, seg.t1, c);
+        end = seg.t1;
+        if (acc + piece < tau) {
+            acc += piece;
+            continue;
         }
+        // Bracketed Newton on tau(t) = acc + tau(seg.t0, t) in [lo, hi].
+        const double target = tau - acc;
+        double lo = seg.t0, hi = seg.t1;
+        double t = 0.5 * (lo + hi);
+        for (int i = 0; i < 100; ++i) {
+            const double f = optical_depth(ray, seg.t0, t, c) - target;
+            if (f > 0.0) hi = t;
+            else lo = t;
+            const double sigma = at(ray.at(t), c).sigma_t();
+            double next = sigma > 0.0 ? t - f / sigma : 0.5 * (lo + hi);
+            if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
+            if (std::abs(next - t) <= 1e-12 * std::max(1.0, std::abs(t)) || hi - lo <= 1e-12 * hi)
+                return next;
+            t = next;
+        }
+        return t;
     }
-    double t = 0.5 * (lo + hi);
-    for (int i = 0; i < 200; ++i) {
-        const double f = optical_depth(ray, t0, t, c) - tau;
-        if (f > 0.0) hi = t;
-        else lo = t;
-        const double sigma = at(ray.at(t), c).sigma_t();
-        double next = sigma > 0.0 ? t - f / sigma : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
-        if (std::abs(next - t) <= 1e-12 * std::max(1.0, std::abs(t)) || hi - lo <= 1e-12 * hi)
-            return next;
-        t = next;
-    }
-    return t;
+    // Past the last segment lies less than 1e-10 of optical depth (segments()).
+    return tau <= acc + 1e-10 ? end : k_inf;
 }
 
 std::vector<Segment> MediaSet::segments(const Ray& ray, double t0, double t1, int c) const {

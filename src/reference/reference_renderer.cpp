@@ -159,8 +159,8 @@ double range_window(double dist, double range) {
     return w * w;
 }
 
-// Transmittance of the media between two points: exact in single mode; ratio tracking
-// (unbiased, what heterogeneous media will need) in multiple mode.
+// Transmittance of the media between two points: exact, or with `ratio` by ratio tracking
+// (unbiased, what heterogeneous media will need).
 double media_transmittance(const World& w, const Ray& ray, double t_max, int c, Rng* ratio) {
     if (w.media.empty()) return 1.0;
     if (!ratio) return w.media.transmittance(ray, 0.0, t_max, c);
@@ -283,8 +283,46 @@ glm::dvec3 cosine_sample(const glm::dvec3& n, double u1, double u2) {
 }
 
 // Volumetric path tracing, one channel.
+// The first collision along the ray before t_surface, by delta tracking: +inf if none.
+double delta_tracking(const World& w, const Ray& ray, double t_surface, int c, Rng& rng) {
+    for (const Segment& s : w.media.segments(ray, 0.0, t_surface, c)) {
+        if (s.majorant <= 0.0) continue;
+        double t = s.t0;
+        while (true) {
+            t -= std::log1p(-rng.uniform()) / s.majorant;
+            if (t >= s.t1) break;
+            if (rng.uniform() * s.majorant < w.media.at(ray.at(t), c).sigma_t()) return t;
+        }
+    }
+    return k_inf;
+}
+
+// The first collision from the closed-form optical depth: the same distribution as delta
+// tracking (analog), except where escaping would add nothing to the path (no surface
+// ahead and a black background): then the collision is forced, its distance drawn with
+// pdf sigma_t T / (1 - T_end) and the throughput multiplied by 1 - T_end. In a thin
+// atmosphere under a black sky, where nearly every analog path escapes with nothing, this
+// is what keeps the sky's noise down.
+double analytic_free_flight(const World& w, const Ray& ray, const SurfaceHit& surf, int c, Rng& rng,
+                            double& beta) {
+    const double tau = w.media.optical_depth(ray, 0.0, surf.t, c);
+    if (!(tau > 0.0)) return k_inf;
+    const double u = rng.uniform();
+    double target;
+    if (!surf.hit && background(w, ray.d, c) <= 0.0) {
+        const double p_collide = -std::expm1(-tau);
+        beta *= p_collide;
+        target = -std::log1p(-u * p_collide);
+    } else {
+        target = -std::log1p(-u);
+        if (target >= tau) return k_inf;
+    }
+    return w.media.invert_optical_depth(ray, 0.0, surf.t, c, std::min(target, tau));
+}
+
 double path_trace(const World& w, Tracer& tracer, Ray ray, int c, Rng& rng,
-                  std::uint32_t max_bounces, bool& truncated) {
+                  std::uint32_t max_bounces, FreeFlight free_flight, bool& truncated) {
+    const bool ratio = free_flight == FreeFlight::tracking;
     double beta = 1.0, L = 0.0;
     for (std::uint32_t bounce = 0;; ++bounce) {
         if (bounce >= max_bounces) {
@@ -292,36 +330,23 @@ double path_trace(const World& w, Tracer& tracer, Ray ray, int c, Rng& rng,
             break;
         }
         const SurfaceHit surf = tracer.surface(ray);
-        // Delta tracking up to the surface.
         double t_collision = k_inf;
-        if (!w.media.empty()) {
-            for (const Segment& s : w.media.segments(ray, 0.0, surf.t, c)) {
-                if (s.majorant <= 0.0) continue;
-                double t = s.t0;
-                while (true) {
-                    t -= std::log1p(-rng.uniform()) / s.majorant;
-                    if (t >= s.t1) break;
-                    if (rng.uniform() * s.majorant < w.media.at(ray.at(t), c).sigma_t()) {
-                        t_collision = t;
-                        break;
-                    }
-                }
-                if (std::isfinite(t_collision)) break;
-            }
-        }
+        if (!w.media.empty())
+            t_collision = ratio ? delta_tracking(w, ray, surf.t, c, rng)
+                                : analytic_free_flight(w, ray, surf, c, rng, beta);
         if (std::isfinite(t_collision)) {
             const glm::dvec3 p = ray.at(t_collision);
             const MediumPoint m = w.media.at(p, c);
             L += beta * m.emitted / m.sigma_t();  // collision estimator of sigma_a L_e
             beta *= m.sigma_s / m.sigma_t();
             if (beta <= 0.0) break;
-            L += beta * in_scattered_direct(w, tracer, p, ray.d, c, rng, true) / m.sigma_s;
+            L += beta * in_scattered_direct(w, tracer, p, ray.d, c, rng, ratio) / m.sigma_s;
             const Phase& phase = w.media.pick_phase(p, c, rng.uniform());
             const double u1 = rng.uniform(), u2 = rng.uniform();
             ray = {p, phase.sample(ray.d, u1, u2)};
         } else if (surf.hit) {
             const glm::dvec3 x = ray.at(surf.t);
-            L += beta * surface_direct(w, tracer, x, surf, c, rng, true);
+            L += beta * surface_direct(w, tracer, x, surf, c, rng, ratio);
             beta *= surf.albedo[c];  // cosine sampling: f cos / pdf = albedo
             if (beta <= 0.0) break;
             ray = {x + surf.normal * surf.offset, cosine_sample(surf.normal, rng.uniform(), rng.uniform())};
@@ -446,7 +471,8 @@ Result render(const Scene& scene, const Options& options) {
                     bool cut = false;
                     const double L = options.mode == Mode::single
                                          ? single_scattering(w, tracer, ray, c, rng)
-                                         : path_trace(w, tracer, ray, c, rng, options.max_bounces, cut);
+                                         : path_trace(w, tracer, ray, c, rng, options.max_bounces,
+                                                      options.free_flight, cut);
                     sum[i * 3 + c] += L;
                     sum2[i * 3 + c] += L * L;
                     if (cut) truncated.fetch_add(1, std::memory_order_relaxed);

@@ -9,9 +9,13 @@
 //             closed-form optical depth, and the sun, lights and ambient are evaluated at
 //             each sample, so the only error is Monte Carlo noise, which the standard-
 //             error AOV reports.
-//   multiple: volumetric path tracing: delta tracking for free flights, ratio tracking
-//             for shadow rays, HG importance sampling, diffuse bounces on surfaces, the
-//             sky and ground as an environment that geometry occludes.
+//   multiple: volumetric path tracing: free flights drawn by inverting the media's
+//             closed-form optical depth (forced to collide, weighted by 1 - T, where an
+//             escape would add nothing: a thin atmosphere under a black sky) and exact
+//             transmittance on shadow rays; or, as heterogeneous media will need, delta
+//             tracking and ratio tracking (FreeFlight::tracking, tested to agree); HG and
+//             Rayleigh importance sampling, diffuse bounces on surfaces, the sky and
+//             ground as an environment that geometry occludes.
 //
 // Pixels are sampled at their centres, like the real-time path; each colour channel is
 // traced on its own (coefficients are per channel). Deterministic for a given seed,
@@ -28,6 +32,8 @@
 namespace brume::reference {
 
 enum class Mode { single, multiple };
+// How multiple mode finds collisions and transmittance (see above).
+enum class FreeFlight { analytic, tracking };
 
 struct Progress {
     std::uint32_t samples_done = 0, samples_total = 0;  // per pixel
@@ -42,6 +48,7 @@ struct Options {
     std::uint32_t frame = 0;              // camera path frame
     std::uint64_t seed = 1;
     std::uint32_t max_bounces = 100000;  // multiple: a path this long is cut (and counted)
+    FreeFlight free_flight = FreeFlight::analytic;
     // Called from the rendering thread at most ~10 times a second.
     std::function<void(const Progress&)> on_progress;
     // Set to true (e.g. from a SIGINT handler) to stop after the current pass.

@@ -197,11 +197,12 @@ TEST(ReferenceKnownAnswer, FurnaceMultipleScatteringIsUniform) {
     }
 }
 
-// Delta tracking (multiple mode) must find the same transmittance as the closed form
-// (single mode) through absorbing volumes and fog: each multiple-mode pixel is a mean of
-// n escapes (0 or 1), a binomial with standard deviation sqrt(T (1 - T) / n) from the exact
-// T; 144 values at 5 of those leave a 1e-4 chance of a false alarm (and the seed is fixed).
-TEST(ReferenceKnownAnswer, DeltaTrackingMatchesExactTransmittance) {
+// Multiple mode's free flights, by delta tracking and by inverting the optical depth, must
+// find the same transmittance as the closed form (single mode) through absorbing volumes
+// and fog: each multiple-mode pixel is a mean of n escapes (0 or 1), a binomial with
+// standard deviation sqrt(T (1 - T) / n) from the exact T; 144 values at 5 of those leave a
+// 1e-4 chance of a false alarm per free-flight kind (and the seed is fixed).
+TEST(ReferenceKnownAnswer, FreeFlightsMatchExactTransmittance) {
     Scene s = empty_scene();
     s.sky_luminance = glm::vec3(1000.0f);
     s.ground_luminance = glm::vec3(1000.0f);
@@ -220,14 +221,18 @@ TEST(ReferenceKnownAnswer, DeltaTrackingMatchesExactTransmittance) {
     s.output = {8, 6, 1};
     constexpr std::uint32_t n = 1024;
     const Result exact = render(s, opts(Mode::single, 1));
-    const Result tracked = render(s, opts(Mode::multiple, n));
-    for (std::uint32_t i = 0; i < exact.radiance.pixel_count(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            const double T = exact.radiance.pixels[i * 4 + c] / 1000.0;
-            const double sigma = 1000.0 * std::sqrt(T * (1.0 - T) / n);
-            ASSERT_NEAR(tracked.radiance.pixels[i * 4 + c], 1000.0 * T, 5.0 * sigma + 1e-3)
-                << i << " " << c;
-        }
+    for (FreeFlight f : {FreeFlight::tracking, FreeFlight::analytic}) {
+        Options o = opts(Mode::multiple, n);
+        o.free_flight = f;
+        const Result tracked = render(s, o);
+        for (std::uint32_t i = 0; i < exact.radiance.pixel_count(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double T = exact.radiance.pixels[i * 4 + c] / 1000.0;
+                const double sigma = 1000.0 * std::sqrt(T * (1.0 - T) / n);
+                ASSERT_NEAR(tracked.radiance.pixels[i * 4 + c], 1000.0 * T, 5.0 * sigma + 1e-3)
+                    << i << " " << c << (f == FreeFlight::tracking ? " tracking" : " analytic");
+            }
+    }
 }
 
 // Surfaces: flat ground under the sun and the ambient, as in the host's closed-form test,

@@ -16,15 +16,17 @@ namespace brume {
 namespace {
 
 class SkyPassTest : public test::GpuTest {
-protected:
+public:
     struct Frame {
         std::unique_ptr<HostScene> host;
         io::ImageRGBA32F color, depth;
     };
-    Frame render(const Scene& scene, std::uint32_t w, std::uint32_t h, bool sky_pass = true) {
+    Frame render(const Scene& scene, std::uint32_t w, std::uint32_t h, bool sky_pass = true,
+                 HostScene::SkyScattering scattering = HostScene::SkyScattering::marched) {
         Frame f;
         f.host = std::make_unique<HostScene>(ctx(), scene, w, h);
         f.host->set_sky_pass(sky_pass);
+        f.host->set_sky_scattering(scattering);
         test::submit_and_wait([&](VkCommandBuffer cmd) { f.host->record_frame(cmd, 0, nullptr); });
         f.color = io::read_image_rgba(ctx(), f.host->color());
         f.depth = io::read_image_rgba(ctx(), f.host->depth());
@@ -40,36 +42,47 @@ Scene sky_scene(const char* name) {
 
 float luminance(const float* p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
 
-// GPU and CPU evaluate atmosphere_sky_seen_from on the same tables; they differ by float
-// rounding, lavapipe's 8-bit filter weights (2e-3, as for the tables) and the half-float
-// colour target (2^-11): 2.5e-3 relative.
-TEST_F(SkyPassTest, MatchesTheSharedCodeOnTheCpu) {
+// GPU and CPU evaluate the sky on the same tables (and, marched, the same cascades); they
+// differ by float rounding, lavapipe's 8-bit filter weights (2e-3, as for the tables) and
+// the half-float colour target (2^-11): 2.5e-3 relative, for both ways of lighting the sky.
+void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering scattering) {
     Scene scene = sky_scene("atmosphere_sunset.json");
     SdfPrimitive box;  // one opaque object, to check the pass leaves it alone
     box.center = {0.0f, 2.0f, -20.0f};
     box.half_extents = {2.0f, 2.0f, 2.0f};
     box.radius_m = 0.0f;
     scene.geometry.primitives = {box};
-    Frame f = render(scene, 48, 27);
+    const bool marched = scattering == HostScene::SkyScattering::marched;
+    auto f = t.render(scene, 48, 27, true, scattering);
+    gpu::Context& ctx = test::gpu_context();
     auto& st = f.host->state();
     auto& set = st.atmosphere_luts->current();
-    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx(), set.transmittance);
-    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx(), set.sky_irradiance);
+    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx, set.transmittance);
+    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx, set.sky_irradiance);
+    const io::ImageRGBA32F ms = io::read_image_rgba(ctx, set.multiple_scattering);
     const std::size_t n = std::size_t(shd::BR_SCATTERING_LUT_MU_S_SIZE) * shd::BR_SCATTERING_LUT_MU_SIZE *
                           shd::BR_SCATTERING_LUT_R_SIZE;
     auto decode3d = [&](gpu::Image& image) {
-        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx(), image), n);
+        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx, image), n);
     };
     const auto rayleigh = decode3d(set.rayleigh), mie = decode3d(set.mie), multiple = decode3d(set.multiple);
+    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx, f.host->cascades());
+    std::vector<float> cascades(cascades_img.pixel_count());
+    for (std::size_t i = 0; i < cascades.size(); ++i) cascades[i] = cascades_img.pixels[i * 4];
     shd::AtmosphereCpu cpu;
     cpu.transmittance_table = &transmittance;
     cpu.sky_irradiance_table = &irradiance;
+    cpu.multiple_scattering_table = &ms;
     cpu.rayleigh_table = &rayleigh;
     cpu.mie_table = &mie;
     cpu.multiple_table = &multiple;
+    cpu.cascade_texels = &cascades;
     cpu.table_size = glm::uvec3(shd::BR_SCATTERING_LUT_MU_S_SIZE, shd::BR_SCATTERING_LUT_MU_SIZE,
                                 shd::BR_SCATTERING_LUT_R_SIZE);
-    const shd::SkyConstants k = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon);
+    const std::uint32_t steps = f.host->settings().sky_steps;
+    const shd::SkyConstants k =
+        atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, marched ? steps : 0u);
+    cpu.sky = k;
     const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
     std::size_t sky = 0, opaque = 0;
     float worst = 0.0f;
@@ -77,22 +90,32 @@ TEST_F(SkyPassTest, MatchesTheSharedCodeOnTheCpu) {
         for (std::uint32_t x = 0; x < 48; ++x) {
             const float* got = f.color.at(x, y);
             if (f.depth.at(x, y)[0] > 0.0f) {
-                ++opaque;
-                // The host's lighting of the box, not the sky: far dimmer than the sky here.
+                ++opaque;  // aerial perspective: AerialPerspectiveIsShadowedByTheScene
                 continue;
             }
             ++sky;
             const glm::vec3 dir = shd::sky_view_direction(k, glm::vec2(x, y));
-            const glm::vec3 want = cpu.atmosphere_sky_seen_from(
-                atm, glm::vec3(k.camera_position), dir, glm::vec3(k.sun_direction),
-                glm::vec3(k.sun_illuminance), k.sun_direction.w);
+            const glm::vec3 p = glm::vec3(k.camera_position), l = glm::vec3(k.sun_direction),
+                            e = glm::vec3(k.sun_illuminance);
+            const glm::vec3 want =
+                marched ? cpu.atmosphere_sky_seen_from_marched(atm, p, dir, l, e, k.sun_direction.w, steps, true)
+                        : cpu.atmosphere_sky_seen_from(atm, p, dir, l, e, k.sun_direction.w);
             for (int c = 0; c < 3; ++c)
                 worst = std::max(worst, std::abs(got[c] - want[c]) / std::max(want[c], 1e-3f));
         }
     EXPECT_GT(sky, 48u * 27u / 2);
     EXPECT_GT(opaque, 0u);
     EXPECT_LT(worst, 2.5e-3f);
-    std::printf("sky pass vs shared code: %.2e (%zu sky pixels)\n", worst, sky);
+    std::printf("sky pass (%s) vs shared code: %.2e (%zu sky pixels)\n", marched ? "marched" : "tables",
+                worst, sky);
+}
+
+TEST_F(SkyPassTest, MarchedSkyMatchesTheSharedCodeOnTheCpu) {
+    expect_sky_matches_shared_code(*this, HostScene::SkyScattering::marched);
+}
+
+TEST_F(SkyPassTest, TabulatedSkyMatchesTheSharedCodeOnTheCpu) {
+    expect_sky_matches_shared_code(*this, HostScene::SkyScattering::tables);
 }
 
 // Rayleigh scattering (~1/lambda^4) makes the zenith blue at noon; towards a sun 5 degrees
@@ -172,7 +195,7 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
     cpu.transmittance_table = &transmittance;
     cpu.multiple_scattering_table = &ms;
     cpu.cascade_texels = &cascades;
-    cpu.sky = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon);
+    cpu.sky = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, 0u);
     const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
     std::size_t opaque = 0;
     float worst = 0.0f;
