@@ -240,3 +240,69 @@ TEST_F(SkyIrradianceTest, MatchesTheBruteForceOrdersWithinTheApproximationsError
 
 }  // namespace
 }  // namespace brume::atmosphere
+
+namespace brume::atmosphere {
+namespace {
+
+// Without absorption (no ozone, Mie extinction = scattering) and over a black ground,
+// every photon from the sun either reaches the ground, directly or scattered, or leaves
+// through the top. At the subsolar point, per unit of solar irradiance:
+//   E_direct (transmittance at the zenith) + E_sky (the sky irradiance table at the
+//   ground) + E_up (the air's radiance looking down from the top, integrated over the
+//   lower hemisphere with |mu|, from the GPU's 3D tables) = 1
+// with every order of scattering in plane-parallel transfer; sideways transport in the
+// sphere only removes light from the subsolar column (the double model's orders 1..6 sum to
+// 0.998 in blue: atmosphere_model_test.cpp). The GPU's orders >= 2 are Hillaire's
+// approximation, within +-10.5% of the true orders (pinned in that file), on a diffuse
+// share of 24% of the light in blue: the sum must be within 0.24 x 0.085 ~ 2% of 1.
+// Measured 1.0072 in blue (sky 0.1217 and up 0.1217 against the model's 0.1170 and 0.1175:
+// without absorption Hillaire's transfer overshoots by 4%), 1.0026 green, 1.0010 red.
+TEST_F(AtmosphereLutsTest, EnergyIsConservedWithoutAbsorption) {
+    AtmosphereDesc d;
+    d.ground_albedo = glm::vec3(0.0f);
+    d.ozone_absorption = glm::vec3(0.0f);
+    d.mie_extinction = d.mie_scattering;
+    SunDesc sun;
+    sun.direction = {0.0f, 1.0f, 0.0f};
+    AtmosphereLuts luts(ctx(), d, sun, MoonDesc{});
+    build(luts);
+    LutSet& set = luts.current();
+    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx(), set.transmittance);
+    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx(), set.sky_irradiance);
+    const std::size_t n = std::size_t(shd::BR_SCATTERING_LUT_MU_S_SIZE) * shd::BR_SCATTERING_LUT_MU_SIZE *
+                          shd::BR_SCATTERING_LUT_R_SIZE;
+    auto decode3d = [&](gpu::Image& image) {
+        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx(), image), n);
+    };
+    const auto rayleigh = decode3d(set.rayleigh), mie = decode3d(set.mie), multiple = decode3d(set.multiple);
+    shd::AtmosphereCpu cpu;
+    cpu.transmittance_table = &transmittance;
+    cpu.sky_irradiance_table = &irradiance;
+    cpu.rayleigh_table = &rayleigh;
+    cpu.mie_table = &mie;
+    cpu.multiple_table = &multiple;
+    cpu.table_size = glm::uvec3(shd::BR_SCATTERING_LUT_MU_S_SIZE, shd::BR_SCATTERING_LUT_MU_SIZE,
+                                shd::BR_SCATTERING_LUT_R_SIZE);
+    const shd::AtmosphereParams& atm = luts.params();
+    const float R = atm.radii.x, Rt = atm.radii.y;
+    const glm::vec3 direct = cpu.atmosphere_transmittance_to_top(atm, R, 1.0f);
+    const glm::vec3 sky = shd::AtmosphereCpu::bilinear(irradiance, shd::atmosphere_sky_irradiance_uv(atm, R, 1.0f));
+    // E_up: the sun at the zenith makes the radiance independent of the azimuth; midpoint
+    // rule in mu over [-1, 0] with 256 nodes (the horizon's kink is resolved to 0.2%).
+    glm::vec3 up(0.0f);
+    constexpr int k_nodes = 256;
+    for (int i = 0; i < k_nodes; ++i) {
+        const float mu = -(float(i) + 0.5f) / float(k_nodes);
+        up += cpu.atmosphere_sky_radiance(atm, Rt, mu, 1.0f, mu) * (-mu) * (shd::BR_TWO_PI / k_nodes);
+    }
+    const glm::vec3 total = direct + sky + up;
+    std::printf("energy at mu_s = 1, no absorption (GPU tables): direct %.5f + sky %.5f + up %.5f = "
+                "%.4f (blue); red %.4f, green %.4f\n",
+                direct.b, sky.b, up.b, total.b, total.r, total.g);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(total[c], 1.0f, 0.02f) << c;
+    }
+}
+
+}  // namespace
+}  // namespace brume::atmosphere
