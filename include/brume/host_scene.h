@@ -79,7 +79,9 @@ public:
     gpu::Image& motion();
     gpu::Image& cascades();
     gpu::Image& color();
-    gpu::Image& sun_visibility();  // AOV: 0..1 sun visibility of opaque pixels
+    // AOV: 0..1 visibility of opaque pixels from the cascades' light: the sun, or the
+    // moon while the sun is below the horizon.
+    gpu::Image& sun_visibility();
 
     HostSceneState& state() { return *state_; }
 

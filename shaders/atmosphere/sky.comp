@@ -32,7 +32,7 @@ vec3 br_multiple_scattering_lut(vec2 uv) { return textureLod(multiple_scattering
 float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
 #include "shared/sky_pass_body.h"
 #define BR_ATMOSPHERE_AERIAL_PERSPECTIVE
-float br_light_visibility(vec3 p) { return sky_sun_visibility(p); }
+float br_light_visibility(vec3 p) { return sky_cascade_visibility(p); }
 #include "shared/atmosphere_lut_body.h"
 
 void main() {
@@ -41,32 +41,37 @@ void main() {
     vec3 dir = sky_view_direction(sky, vec2(pixel));
     vec3 p = vec3(sky.camera_position);
     float device_depth = imageLoad(depth, pixel).r;
+    bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
+    bool moon_key = sky.cascade_light.w > 0.5f;  // the cascades follow the moon
     if (device_depth > 0.0f) {
-        // Opaque: the air in front of the surface (sun in-scatter shadowed by the scene,
-        // so no Mie halo shows through mountains; the moon's is left out: ~1e-6 of it).
+        // Opaque: the air in front of the surface, the in-scatter of the cascades' light
+        // shadowed by the scene (so no Mie halo shows through mountains).
         float t_surface = sky.camera_forward.w / device_depth / dot(dir, vec3(sky.camera_forward));
+        uint steps = uint(sky.cascade_params.y);
         vec3 transmittance;
-        vec3 in_scatter = atmosphere_aerial_perspective(
-            atm, p, dir, t_surface, vec3(sky.sun_direction), vec3(sky.sun_illuminance),
-            uint(sky.cascade_params.y), transmittance);
+        vec3 in_scatter = atmosphere_in_scatter_march(
+            atm, p, dir, t_surface, vec3(sky.sun_direction), vec3(sky.sun_illuminance), steps,
+            false, !moon_key, transmittance);
+        if (moon)
+            in_scatter += atmosphere_in_scatter_march(
+                atm, p, dir, t_surface, vec3(sky.moon_direction), vec3(sky.moon_illuminance),
+                steps, false, moon_key, transmittance);
         vec3 surface = imageLoad(color, pixel).rgb;
         imageStore(color, pixel, vec4(min(surface * transmittance + in_scatter, vec3(65504.0f)), 1.0f));
         return;
     }
     // Sky: scattered light of all orders, marched along the ray with the exact azimuth
-    // (sky steps > 0) or from the azimuth-mean tables; the moon's air is not shadowed by
-    // the scene (the cascades are the sun's).
+    // (sky steps > 0) or from the azimuth-mean tables.
     uint sky_steps = uint(sky.cascade_params.z);
-    bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
     vec3 L;
     if (sky_steps > 0u) {
         L = atmosphere_sky_seen_from_marched(atm, p, dir, vec3(sky.sun_direction),
                                              vec3(sky.sun_illuminance), sky.sun_direction.w,
-                                             sky_steps, true);
+                                             sky_steps, !moon_key);
         if (moon)
             L += atmosphere_sky_seen_from_marched(atm, p, dir, vec3(sky.moon_direction),
                                                   vec3(sky.moon_illuminance),
-                                                  sky.moon_direction.w, sky_steps, false);
+                                                  sky.moon_direction.w, sky_steps, moon_key);
     } else {
         L = atmosphere_sky_seen_from(atm, p, dir, vec3(sky.sun_direction),
                                      vec3(sky.sun_illuminance), sky.sun_direction.w);

@@ -43,7 +43,7 @@ void main() {
         vec3 n = imageLoad(in_normal, pixel).xyz;
         vec3 albedo = imageLoad(in_albedo, pixel).rgb;
         color = shade_surface(p, n, albedo, view_depth);
-        sun_visibility = surface_sun_visibility(p, n, view_depth);
+        sun_visibility = surface_cascade_visibility(p, n, view_depth);
     }
     imageStore(out_color, pixel, vec4(color, 1.0f));
     imageStore(out_sun_visibility, pixel, vec4(sun_visibility));

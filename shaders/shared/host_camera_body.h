@@ -32,17 +32,18 @@ vec2 motion_vector(vec4 world) {
            clip_to_pixel(frame.prev_view_proj_unjittered * world);
 }
 
-// Orthonormal basis of the sun's shadow maps; `right` and `up` span the map's square.
-void sun_basis(BR_OUT(vec3) right, BR_OUT(vec3) up) {
-    cascade_basis(vec3(frame.sun_direction), right, up);
+// Orthonormal basis of the shadow maps of the cascades' light (the sun, or the moon at
+// night); `right` and `up` span the map's square.
+void cascade_light_basis(BR_OUT(vec3) right, BR_OUT(vec3) up) {
+    cascade_basis(vec3(frame.cascade_light), right, up);
 }
 
-// Shadow-cascade texel: cast from the top of the scene along -sun; store the sun-axis
-// height dot(hit, sun) of the first surface, or -BR_FAR_DISTANCE where nothing is hit.
+// Shadow-cascade texel: cast from the top of the scene along -light; store the light-axis
+// height dot(hit, light) of the first surface, or -BR_FAR_DISTANCE where nothing is hit.
 float cascade_texel_height(uint cascade, ivec2 texel) {
     vec3 right, up;
-    sun_basis(right, up);
-    vec3 l = vec3(frame.sun_direction);
+    cascade_light_basis(right, up);
+    vec3 l = vec3(frame.cascade_light);
     vec4 c = frame.cascade_center[cascade];
     float res = frame.cascade_params.x;
     vec2 uv = (vec2(texel) + vec2(0.5f)) / res * 2.0f - vec2(1.0f);

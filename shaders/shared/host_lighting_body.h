@@ -1,17 +1,19 @@
-// The demo host's lighting of opaque surfaces: the sun with PCF-filtered cascaded shadows,
-// a constant sky ambient and point lights with shadow rays.
+// The demo host's lighting of opaque surfaces: the sun and the moon, the one the cascades
+// follow with PCF-filtered shadows (the other is below the horizon, or by day the moon at
+// 1e-6 of the sun, unshadowed like the ambient), the sky ambient and point lights with
+// shadow rays.
 //
 // A function *body* header, included after scene_sdf_body.h and host_camera_body.h. Each
 // side also defines:
-//   float br_cascade_texel(ivec3 texel);       stored sun-axis height, layer = cascade
+//   float br_cascade_texel(ivec3 texel);       stored light-axis height, layer = cascade
 //   GpuPointLight br_point_light(uint index);  index < frame.counts.y
 
 // Fraction of 4x4 texels (tent-weighted: a 3x3 grid of bilinear PCF taps) whose stored
-// occluder height is not above the receiver: soft, stable sun shadows.
-float sun_visibility(vec3 p, vec3 n, float view_depth) {
+// occluder height is not above the receiver: soft, stable shadows of the cascades' light.
+float cascade_visibility(vec3 p, vec3 n, float view_depth) {
     uint cascade = cascade_for_depth(view_depth);
     if (cascade >= BR_CASCADE_COUNT) return 1.0f;
-    vec3 l = vec3(frame.sun_direction);
+    vec3 l = vec3(frame.cascade_light);
     vec4 c = frame.cascade_center[cascade];
     float res = frame.cascade_params.x;
     float texel_m = 2.0f * c.w / res;
@@ -56,39 +58,53 @@ vec3 ambient_irradiance(vec3 n) {
            (0.5f * BR_PI);
 }
 
-// The sun's illuminance reaching p, before its cosine and the scene's shadows: the
-// scene's constant, or with an atmosphere (BR_HOST_ATMOSPHERE: the includer includes
-// atmosphere.h and atmosphere_lut_body.h first and defines AtmosphereParams
-// br_atmosphere()) the illuminance at the top of the atmosphere times the transmittance to
-// the sun from p.
-vec3 host_sun_illuminance(vec3 p) {
+// A directional light's illuminance reaching p (unit direction l towards it, illuminance
+// e), before its cosine and the scene's shadows: e, or with an atmosphere
+// (BR_HOST_ATMOSPHERE: the includer includes atmosphere.h and atmosphere_lut_body.h first
+// and defines AtmosphereParams br_atmosphere()) e at the top of the atmosphere times the
+// transmittance towards the light from p, the planet hiding it below the horizon.
+vec3 host_light_illuminance(vec3 p, vec3 l, vec3 e) {
 #ifdef BR_HOST_ATMOSPHERE
     AtmosphereParams atm = br_atmosphere();
     float r = atm.radii.x + atmosphere_altitude_of(atm, p);
     vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
-    float mu_s = atmosphere_clamp_cosine(dot(c, vec3(frame.sun_direction)) / length(c));
-    return vec3(frame.sun_illuminance) * atmosphere_transmittance_to_sun(atm, r, mu_s);
+    float mu_s = atmosphere_clamp_cosine(dot(c, l) / length(c));
+    return e * atmosphere_transmittance_to_sun(atm, r, mu_s);
 #else
     BR_UNUSED(p);
-    return vec3(frame.sun_illuminance);
+    BR_UNUSED(l);
+    return e;
 #endif
 }
 
-// Ambient irradiance on a surface at p with normal n: the constant sky and ground, plus
-// with an atmosphere its sky irradiance table (the includer defines
-// vec3 br_sky_irradiance_lut(vec2 uv)) on the sky's view factor (1 + n.y) / 2 and, on the
-// rest, the planet's ground lit by the sun and that sky.
-vec3 host_ambient_irradiance(vec3 p, vec3 n) {
-    vec3 e = ambient_irradiance(n);
+vec3 host_sun_illuminance(vec3 p) {
+    return host_light_illuminance(p, vec3(frame.sun_direction), vec3(frame.sun_illuminance));
+}
+
 #ifdef BR_HOST_ATMOSPHERE
+// The irradiance a directional light (l, e) gives a surface at p of normal n through the
+// atmosphere's sky (the includer defines vec3 br_sky_irradiance_lut(vec2 uv)): the sky
+// irradiance table on the sky's view factor (1 + n.y) / 2 and, on the rest, the planet's
+// ground lit by the light and that sky.
+vec3 host_sky_ambient(vec3 p, vec3 n, vec3 l, vec3 e) {
     AtmosphereParams atm = br_atmosphere();
     float r = atm.radii.x + atmosphere_altitude_of(atm, p);
     vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
-    float mu_s = atmosphere_clamp_cosine(dot(c, vec3(frame.sun_direction)) / length(c));
-    vec3 sky = vec3(frame.sun_illuminance) *
-               br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, mu_s));
-    vec3 ground = vec3(atm.ground_albedo) * (host_sun_illuminance(p) * max(mu_s, 0.0f) + sky);
-    e += sky * (0.5f * (1.0f + n.y)) + ground * (0.5f * (1.0f - n.y));
+    float mu_s = atmosphere_clamp_cosine(dot(c, l) / length(c));
+    vec3 sky = e * br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, mu_s));
+    vec3 ground = vec3(atm.ground_albedo) * (host_light_illuminance(p, l, e) * max(mu_s, 0.0f) + sky);
+    return sky * (0.5f * (1.0f + n.y)) + ground * (0.5f * (1.0f - n.y));
+}
+#endif
+
+// Ambient irradiance on a surface at p with normal n: the constant sky and ground, plus
+// with an atmosphere the sky and planet lit by the sun and the moon (host_sky_ambient).
+vec3 host_ambient_irradiance(vec3 p, vec3 n) {
+    vec3 e = ambient_irradiance(n);
+#ifdef BR_HOST_ATMOSPHERE
+    e += host_sky_ambient(p, n, vec3(frame.sun_direction), vec3(frame.sun_illuminance));
+    if (frame.moon_illuminance.x + frame.moon_illuminance.y + frame.moon_illuminance.z > 0.0f)
+        e += host_sky_ambient(p, n, vec3(frame.moon_direction), vec3(frame.moon_illuminance));
 #else
     BR_UNUSED(p);
 #endif
@@ -108,17 +124,25 @@ float range_window(float dist, float range) {
     return w * w;
 }
 
-// Sun visibility of a surface: shadowed by the cascades, and 0 facing away from the sun.
-float surface_sun_visibility(vec3 p, vec3 n, float view_depth) {
-    float n_dot_l = dot(n, vec3(frame.sun_direction));
-    return n_dot_l > 0.0f ? sun_visibility(p, n, view_depth) : 0.0f;
+// Visibility of the cascades' light from a surface: shadowed by the cascades, and 0
+// facing away from it.
+float surface_cascade_visibility(vec3 p, vec3 n, float view_depth) {
+    float n_dot_l = dot(n, vec3(frame.cascade_light));
+    return n_dot_l > 0.0f ? cascade_visibility(p, n, view_depth) : 0.0f;
 }
 
 // Outgoing radiance of a Lambertian surface at p (normal n, albedo a) towards the camera.
 vec3 shade_surface(vec3 p, vec3 n, vec3 albedo, float view_depth) {
+    // The sun and the moon; the cascades shadow the one they follow.
+    float shadowed = surface_cascade_visibility(p, n, view_depth);
+    bool moon_key = frame.cascade_light.w > 0.5f;
     vec3 l = vec3(frame.sun_direction);
-    vec3 irradiance = host_sun_illuminance(p) * max(dot(n, l), 0.0f) *
-                      surface_sun_visibility(p, n, view_depth);
+    vec3 irradiance = host_sun_illuminance(p) * max(dot(n, l), 0.0f) * (moon_key ? 1.0f : shadowed);
+    if (frame.moon_illuminance.x + frame.moon_illuminance.y + frame.moon_illuminance.z > 0.0f) {
+        vec3 m = vec3(frame.moon_direction);
+        irradiance += host_light_illuminance(p, m, vec3(frame.moon_illuminance)) *
+                      max(dot(n, m), 0.0f) * (moon_key ? shadowed : 1.0f);
+    }
     // Uniform sky over the upper hemisphere and ground over the lower: a plane tilted by
     // theta sees the view factor (1 + cos theta) / 2 of the sky and the rest of the ground,
     // so E = pi (L_sky (1 + n.y) + L_ground (1 - n.y)) / 2.

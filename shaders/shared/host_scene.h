@@ -39,8 +39,13 @@ struct HostFrameConstants {
     vec4 cascade_params;       // resolution (texels), top of the scene along the sun (m), unused x2
     vec4 scene_min;            // xyz: lower corner of the bounds of all solid geometry
     vec4 scene_max;            // xyz: upper corner
+    vec4 moon_direction;       // xyz unit vector towards the moon
+    vec4 moon_illuminance;     // rgb illuminance at normal incidence (lux); 0 without a moon
+    // xyz: the light the cascades are cast along, the sun, or the moon while the sun is
+    // below the horizon; w: 1 when that is the moon.
+    vec4 cascade_light;
 };
-BR_STATIC_ASSERT_SIZE(HostFrameConstants, 4 * 64 + 20 * 16);
+BR_STATIC_ASSERT_SIZE(HostFrameConstants, 4 * 64 + 23 * 16);
 
 struct GpuPrimitive {
     vec4 center_radius;       // box/sphere centre; w radius (sphere, capsule) or rounding (box)

@@ -20,8 +20,9 @@ struct SkyConstants {
     vec4 cascade_far;       // view-axis distance where each cascade ends (m)
     vec4 cascade_params;    // x resolution (texels); y aerial-perspective steps;
                             // z sky march steps (0: the sky from the 3D tables)
+    vec4 cascade_light;     // xyz the light the cascades follow; w 1 when the moon
 };
-BR_STATIC_ASSERT_SIZE(SkyConstants, 64 + 13 * 16);
+BR_STATIC_ASSERT_SIZE(SkyConstants, 64 + 14 * 16);
 
 // The unit view direction through a pixel centre (the host's camera_ray convention: the
 // near plane is NDC depth 1).

@@ -57,7 +57,6 @@ std::vector<std::string> unrendered_features(const Scene& scene) {
     };
     if (scene.media.height_fog.enabled) add("/media/height_fog", "height fog is");
     if (!scene.media.volumes.empty()) add("/media/volumes", "medium volumes are");
-    if (scene.moon.enabled) add("/moon", "the moon's light on surfaces is");
     return out;
 }
 

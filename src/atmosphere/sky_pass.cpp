@@ -18,6 +18,7 @@ shd::SkyConstants SkyPass::constants(const shd::HostFrameConstants& host, const 
     k.camera_forward = glm::vec4(glm::vec3(host.camera_forward), host.camera_position.w);
     for (int i = 0; i < 4; ++i) k.cascade_center[i] = host.cascade_center[i];
     k.cascade_far = host.cascade_far;
+    k.cascade_light = host.cascade_light;
     k.cascade_params = glm::vec4(host.cascade_params.x, float(k_aerial_steps), float(sky_steps), 0.0f);
     k.sun_direction = glm::vec4(glm::normalize(sun.direction),
                                 std::cos(glm::radians(sun.angular_radius_deg)));

@@ -130,6 +130,15 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
     const glm::vec3 sun = glm::normalize(scene.sun.direction);
     c.sun_direction = glm::vec4(sun, 0.0f);
     c.sun_illuminance = glm::vec4(scene.sun.color * scene.sun.illuminance_lux, 0.0f);
+    const glm::vec3 moon = glm::normalize(scene.moon.direction);
+    c.moon_direction = glm::vec4(moon, 0.0f);
+    c.moon_illuminance =
+        glm::vec4(scene.moon.enabled ? scene.moon.color * scene.moon.illuminance_lux : glm::vec3(0.0f), 0.0f);
+    // The cascades follow the light that casts the night's or the day's shadows: the sun
+    // while it is above the horizon, else a moon that is (the sun below the horizon lights
+    // no surface; the moon by day is ~1e-6 of the sun and left unshadowed, like the sky).
+    const bool moon_key = scene.moon.enabled && sun.y < 0.0f && moon.y > 0.0f;
+    c.cascade_light = glm::vec4(moon_key ? moon : sun, moon_key ? 1.0f : 0.0f);
     c.sky_luminance = glm::vec4(scene.sky_luminance, 0.0f);
     c.ground_luminance = glm::vec4(scene.ground_luminance, 0.0f);
     const float slope = data.terrain.max_slope;
@@ -149,7 +158,7 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
     // Cascades: a rotation-invariant bounding sphere per frustum slice (the radius depends
     // only on fov and split depths, so it does not breathe as the camera turns), with the
     // centre snapped to whole texels in the light's basis so edges do not crawl.
-    glm::vec3 l = sun;
+    glm::vec3 l = glm::vec3(c.cascade_light);
     glm::vec3 ref = std::abs(l.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     glm::vec3 right = glm::normalize(glm::cross(ref, l));
     glm::vec3 up = glm::cross(l, right);
@@ -172,7 +181,7 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
         c.cascade_center[i] = glm::vec4(snapped, r);
         c.cascade_far[i] = d1;
     }
-    // The highest point of the scene along the sun: shadow rays start there.
+    // The highest point of the scene along the light: shadow rays start there.
     float top = -1e30f;
     for (int corner = 0; corner < 8; ++corner) {
         const glm::vec3 p((corner & 1) ? data.bounds_max.x : data.bounds_min.x,

@@ -85,7 +85,7 @@ struct AtmosphereCpu {
     }
 
 #include "shared/sky_pass_body.h"
-    float br_light_visibility(vec3 p) { return shadows ? sky_sun_visibility(p) : 1.0f; }
+    float br_light_visibility(vec3 p) { return shadows ? sky_cascade_visibility(p) : 1.0f; }
 #define BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT
 #define BR_ATMOSPHERE_SCATTERING_LUT
 #define BR_ATMOSPHERE_AERIAL_PERSPECTIVE

@@ -68,7 +68,7 @@ Scene lit_ground(const char* name) {
 }
 
 class HostAtmosphereTest : public test::GpuTest {
-protected:
+public:
     io::ImageRGBA32F render(const Scene& scene, std::unique_ptr<HostScene>& host) {
         host = std::make_unique<HostScene>(ctx(), scene, scene.output.width, scene.output.height);
         host->set_sky_pass(false);  // the lighting's own output
@@ -77,20 +77,30 @@ protected:
     }
 };
 
+// A moonlit night: the sun 20 degrees below the horizon, the moon 30 degrees up (0.25 lux
+// at the top of the atmosphere), which the cascades then follow.
+Scene moonlit_ground() {
+    Scene s = lit_ground("atmosphere_noon.json");
+    s.sun.direction = glm::normalize(glm::vec3(0.3f, -0.36f, -0.9f));
+    s.moon.enabled = true;
+    s.moon.direction = glm::normalize(glm::vec3(-0.5f, 0.577f, -0.75f));
+    return s;
+}
+
 // GPU and CPU run shade_surface with the atmosphere on the same inputs; the differences are
 // float rounding, lavapipe's 8-bit filter weights and the half-float output: 2.5e-3.
-TEST_F(HostAtmosphereTest, LightingMatchesTheSharedCode) {
-    const Scene scene = lit_ground("atmosphere_sunset.json");
+void expect_lighting_matches_shared_code(HostAtmosphereTest& t, const Scene& scene) {
+    gpu::Context& ctx = test::gpu_context();
     std::unique_ptr<HostScene> host;
-    const io::ImageRGBA32F gpu = render(scene, host);
+    const io::ImageRGBA32F gpu = t.render(scene, host);
     auto& st = host->state();
     auto& luts = st.atmosphere_luts->current();
-    const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host->depth());
-    const io::ImageRGBA32F normal = io::read_image_rgba(ctx(), host->normal());
-    const io::ImageRGBA32F albedo = io::read_image_rgba(ctx(), host->albedo());
-    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx(), host->cascades());
-    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx(), luts.transmittance);
-    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx(), luts.sky_irradiance);
+    const io::ImageRGBA32F depth = io::read_image_rgba(ctx, host->depth());
+    const io::ImageRGBA32F normal = io::read_image_rgba(ctx, host->normal());
+    const io::ImageRGBA32F albedo = io::read_image_rgba(ctx, host->albedo());
+    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx, host->cascades());
+    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx, luts.transmittance);
+    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx, luts.sky_irradiance);
     std::vector<float> cascades(cascades_img.pixel_count());
     for (std::size_t i = 0; i < cascades.size(); ++i) cascades[i] = cascades_img.pixels[i * 4];
     shd::HostAtmosphereCpu cpu;
@@ -114,12 +124,62 @@ TEST_F(HostAtmosphereTest, LightingMatchesTheSharedCode) {
             const glm::vec3 n(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]);
             const glm::vec3 a(albedo.at(x, y)[0], albedo.at(x, y)[1], albedo.at(x, y)[2]);
             const glm::vec3 want = cpu.shade_surface(p, n, a, view_depth);
+            // Relative to the value, floored at 1e-3 of the brightest channel of the scene's
+            // key light reaching the ground (by night the moon's ~0.02 cd/m^2).
+            const float floor = 1e-3f * std::max(want[1], 1e-6f);
             for (int c = 0; c < 3; ++c)
-                worst = std::max(worst, std::abs(gpu.at(x, y)[c] - want[c]) / std::max(want[c], 1e-3f));
+                worst = std::max(worst, std::abs(gpu.at(x, y)[c] - want[c]) / std::max(want[c], floor));
         }
     EXPECT_GT(opaque, gpu.pixel_count() / 3);
     EXPECT_LT(worst, 2.5e-3f);
     std::printf("host lighting under the atmosphere vs shared code: %.2e\n", worst);
+}
+
+TEST_F(HostAtmosphereTest, LightingMatchesTheSharedCode) {
+    expect_lighting_matches_shared_code(*this, lit_ground("atmosphere_sunset.json"));
+}
+
+TEST_F(HostAtmosphereTest, MoonlightMatchesTheSharedCode) {
+    expect_lighting_matches_shared_code(*this, moonlit_ground());
+}
+
+// By night the cascades follow the moon: the block casts a moon shadow on the ground (the
+// sun's visibility AOV then reports the moon's), and the open ground is lit by the moon
+// through the air, albedo / pi * E T cos(theta), plus the moonlit sky's ambient: measured
+// 1.18x the direct term in green; 1.0x - 1.4x allowed (the sky's share at the ground is
+// 10-30% for a body 30 degrees up, the same as for the sun).
+TEST_F(HostAtmosphereTest, TheMoonLightsAndShadowsTheNight) {
+    const Scene scene = moonlit_ground();
+    std::unique_ptr<HostScene> host;
+    const io::ImageRGBA32F color = render(scene, host);
+    ASSERT_GT(host->state().constants.cascade_light.w, 0.5f);
+    const io::ImageR32F vis = io::read_image_channel(ctx(), host->sun_visibility());
+    const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host->depth());
+    const io::ImageRGBA32F normal = io::read_image_rgba(ctx(), host->normal());
+    std::size_t ground = 0, shadowed = 0;
+    for (std::uint32_t y = 0; y < color.height; ++y)
+        for (std::uint32_t x = 0; x < color.width; ++x) {
+            if (depth.at(x, y)[0] <= 0.0f || normal.at(x, y)[1] < 0.99f) continue;
+            ++ground;
+            if (vis.at(x, y) < 0.5f) ++shadowed;
+        }
+    EXPECT_GT(shadowed, 0u) << "no moon shadow";
+    EXPECT_LT(shadowed, ground / 4) << "the moon should light most of the ground";
+    // The ground just below the camera, far from the block's shadow.
+    const float* g = color.at(24, 26);
+    ASSERT_GT(vis.at(24, 26), 0.99f);
+    const shd::AtmosphereParams& atm = host->state().atmosphere_luts->params();
+    const io::ImageRGBA32F transmittance =
+        io::read_image_rgba(ctx(), host->state().atmosphere_luts->current().transmittance);
+    shd::AtmosphereCpu cpu;
+    cpu.transmittance_table = &transmittance;
+    const glm::vec3 m = glm::normalize(scene.moon.direction);
+    const glm::vec3 T = cpu.atmosphere_transmittance_to_sun(atm, atm.radii.x + 2.0f, m.y);
+    const float direct = 0.5f / shd::BR_PI * scene.moon.illuminance_lux * T.g * m.y;
+    std::printf("moonlit ground %.4g cd/m^2 (green), direct moon term %.4g: ratio %.3f\n", g[1], direct,
+                g[1] / direct);
+    EXPECT_GT(g[1], 1.0f * direct);
+    EXPECT_LT(g[1], 1.4f * direct);
 }
 
 // A sun 5 degrees up crosses ~11 air masses and grazes the ground (cos 85 deg): the ground
