@@ -139,6 +139,42 @@ void run_atmosphere_benchmarks() {
               << brume::gpu::format_timing_table(brume::gpu::summarize(frames));
 }
 
+// The sky pass at a size: a camera at 2 m looking at the horizon of the noon atmosphere
+// scene (no geometry: the upper half sky, the lower half the planet's ground), each way of
+// lighting the sky in the same run; median of `frames` frames after a warm-up frame.
+void run_sky_benchmarks(std::uint32_t w, std::uint32_t h, std::uint32_t frames) {
+    auto& ctx = context();
+    brume::Scene scene =
+        brume::scene::load_scene_file(std::string(BRUME_TEST_SCENES) + "/atmosphere_noon.json");
+    scene.output = {w, h, 1};
+    brume::HostScene host(ctx, scene, w, h);
+    brume::gpu::GpuTimer timer(ctx);
+    std::cout << fmt::format("\n== atmosphere sky pass {}x{} (noon, {} sky steps) ==\n", w, h,
+                             host.settings().sky_steps);
+    double marched_ms = 0.0;
+    for (auto scattering : {brume::HostScene::SkyScattering::marched, brume::HostScene::SkyScattering::tables}) {
+        host.set_sky_scattering(scattering);
+        std::vector<std::vector<brume::gpu::PassTime>> times;
+        for (std::uint32_t i = 0; i <= frames; ++i) {
+            timer.reset();
+            ctx.state().immediate([&](VkCommandBuffer cmd) { host.record_frame(cmd, i, &timer); });
+            if (i > 0) times.push_back(timer.results());
+        }
+        for (const auto& stats : brume::gpu::summarize(times)) {
+            if (stats.name != "atmosphere sky") continue;
+            const bool marched = scattering == brume::HostScene::SkyScattering::marched;
+            if (marched) marched_ms = stats.median_ms;
+            std::cout << fmt::format("  {:<28} {:>10.2f} ms{}\n",
+                                     marched ? "sky pass, marched" : "sky pass, from the 3D tables",
+                                     stats.median_ms,
+                                     marched ? std::string()
+                                             : fmt::format("  (marched / tables {:.2f}x)",
+                                                           marched_ms / stats.median_ms));
+        }
+    }
+    std::cout << brume::format_memory_table(ctx.memory_report());  // the host's and the tables'
+}
+
 bool parse_size(const std::string& s, std::uint32_t& w, std::uint32_t& h) {
     return std::sscanf(s.c_str(), "%ux%u", &w, &h) == 2 && w > 0 && h > 0;
 }
@@ -201,6 +237,7 @@ int main(int argc, char** argv) {
             std::cout << fmt::format("CPU time to record a frame (median): {:.3f} ms\n",
                                      report.cpu_record_ms);
             std::cout << brume::format_memory_table(report.memory);
+            run_sky_benchmarks(w, h, frames);
         }
         run_atmosphere_benchmarks();
         if (reference) run_reference_benchmarks(480, 270);
