@@ -362,8 +362,11 @@ vec3 atmosphere_sky_seen_from(AtmosphereParams atm, vec3 p, vec3 dir, vec3 l, ve
     vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
     float mu_s = atmosphere_clamp_cosine(dot(c, l) / length(c));
     float nu = atmosphere_clamp_cosine(dot(dir, l));
-    return e * (atmosphere_sky_radiance(atm, r, mu, mu_s, nu) +
-                atmosphere_sky_background(atm, r, mu, mu_s, nu, cos_radius));
+    vec3 L = e * atmosphere_sky_background(atm, r, mu, mu_s, nu, cos_radius);
+    // From above the atmosphere the air is seen from where the ray enters it; a ray that
+    // misses it sees no air at all.
+    if (atmosphere_move_to_top(atm, r, mu, mu_s, nu)) L += e * atmosphere_sky_radiance(atm, r, mu, mu_s, nu);
+    return L;
 }
 
 // Irradiance from the sky on a horizontal surface at r, the sun at mu_s, per unit of

@@ -237,3 +237,65 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
 
 }  // namespace
 }  // namespace brume
+
+namespace brume {
+namespace {
+
+// Observers and suns the tables' parameterisations find awkward must still render: finite,
+// non-negative, with both ways of lighting the sky. From 100 km (above the 60 km top) the
+// rays that miss the atmosphere see black space, the planet below is lit by day; a scene
+// 500 m below the planet's ground (a valley below sea level) sees the sky of the ground
+// (the atmosphere's maths clamp it there), and a sun 60 degrees below the horizon without
+// a moon gives a dark, finite picture.
+TEST_F(SkyPassTest, AwkwardObserversAndSunsRenderFinite) {
+    struct Case {
+        const char* what;
+        float altitude_m;
+        glm::vec3 sun;
+        glm::vec3 target;  // relative to the camera
+    };
+    const Case cases[] = {
+        {"above the atmosphere, looking down", 100000.0f, {0.17f, 0.94f, -0.3f}, {0.0f, -60.0f, -100.0f}},
+        {"above the atmosphere, looking up", 100000.0f, {0.17f, 0.94f, -0.3f}, {0.0f, 100.0f, -60.0f}},
+        {"underground", -500.0f, {0.17f, 0.94f, -0.3f}, {0.0f, 0.0f, -100.0f}},
+        {"sun far below the horizon", 0.0f, {0.3f, -0.87f, -0.4f}, {0.0f, 20.0f, -100.0f}},
+    };
+    for (const Case& c : cases) {
+        for (auto scattering : {HostScene::SkyScattering::marched, HostScene::SkyScattering::tables}) {
+            // The tables' own handling of observers above the atmosphere; the rest is shared.
+            if (scattering == HostScene::SkyScattering::tables && c.altitude_m < 60000.0f) continue;
+            Scene s = sky_scene("atmosphere_noon.json");
+            s.atmosphere.origin_altitude_m = c.altitude_m;
+            s.sun.direction = glm::normalize(c.sun);
+            s.camera.target = s.camera.position + c.target;
+            Frame f = render(s, 32, 18, true, scattering);
+            double sum = 0.0;
+            for (std::size_t i = 0; i < f.color.pixels.size(); ++i) {
+                const float v = f.color.pixels[i];
+                ASSERT_TRUE(std::isfinite(v)) << c.what;
+                ASSERT_GE(v, 0.0f) << c.what;
+                if (i % 4 != 3) sum += v;  // not alpha
+            }
+            const bool marched = scattering == HostScene::SkyScattering::marched;
+            const double mean = sum / double(f.color.pixel_count() * 3);
+            std::printf("%-36s %-7s mean radiance %.4g\n", c.what, marched ? "marched" : "tables", mean);
+            if (c.sun.y < -0.5f) {
+                EXPECT_LT(mean, 1e-2) << c.what;  // no direct or first-order light at all
+            }
+            if (c.altitude_m < 0.0f) {
+                EXPECT_GT(mean, 100.0) << c.what;  // a day sky
+            }
+            if (c.altitude_m > 60000.0f && c.target.y > 0.0f) {
+                // Looking up from space at rays that never enter the atmosphere: black.
+                EXPECT_EQ(f.color.at(16, 0)[1], 0.0f) << c.what;
+            }
+            if (c.altitude_m > 60000.0f && c.target.y < 0.0f) {
+                // The sunlit planet and its air below.
+                EXPECT_GT(luminance(f.color.at(16, 17)), 100.0f) << c.what;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace brume
