@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 
 #include <vulkan/vulkan.h>
 
@@ -66,6 +67,17 @@ public:
     // and 3x in twilight (docs/pipeline.md).
     enum class SkyScattering { marched, tables };
     void set_sky_scattering(SkyScattering scattering);
+
+    // With fog (height fog, fog volumes) or an atmosphere, Brume's froxel volume runs after
+    // the sky pass: the media and the air up to 10 km in front of every pixel. Off: the
+    // sky pass covers the air alone (per-pixel aerial perspective), the fog is not drawn.
+    void set_froxel_fog(bool enabled);
+    // The next frame uses no history (a camera cut the host knows of).
+    void reset_history();
+    // Replaces the injected fog volumes from the next frame on (a VFX system's per-frame
+    // list); throws brume::Error naming the volume and the field for an invalid one, or
+    // for more than 4096, and leaves the previous list in place.
+    void set_fog_volumes(std::span<const MediumVolume> volumes);
 
     const CameraState& camera() const;
     const CameraState& previous_camera() const;

@@ -43,19 +43,25 @@ void main() {
     float device_depth = imageLoad(depth, pixel).r;
     bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
     bool moon_key = sky.cascade_light.w > 0.5f;  // the cascades follow the moon
+    // With the froxel volume, the air up to its far end is the volume's: this pass starts
+    // there (and leaves nearer surfaces alone).
+    float cos_view = dot(dir, vec3(sky.camera_forward));
+    float t_start = sky.cascade_params.w / cos_view;
     if (device_depth > 0.0f) {
         // Opaque: the air in front of the surface, the in-scatter of the cascades' light
         // shadowed by the scene (so no Mie halo shows through mountains).
-        float t_surface = sky.camera_forward.w / device_depth / dot(dir, vec3(sky.camera_forward));
+        float t_surface = sky.camera_forward.w / device_depth / cos_view;
+        if (t_surface <= t_start) return;
+        vec3 start = p + dir * t_start;
         uint steps = uint(sky.cascade_params.y);
         vec3 transmittance;
         vec3 in_scatter = atmosphere_in_scatter_march(
-            atm, p, dir, t_surface, vec3(sky.sun_direction), vec3(sky.sun_illuminance), steps,
-            false, !moon_key, transmittance);
+            atm, start, dir, t_surface - t_start, vec3(sky.sun_direction), vec3(sky.sun_illuminance),
+            steps, false, !moon_key, transmittance);
         if (moon)
             in_scatter += atmosphere_in_scatter_march(
-                atm, p, dir, t_surface, vec3(sky.moon_direction), vec3(sky.moon_illuminance),
-                steps, false, moon_key, transmittance);
+                atm, start, dir, t_surface - t_start, vec3(sky.moon_direction),
+                vec3(sky.moon_illuminance), steps, false, moon_key, transmittance);
         vec3 surface = imageLoad(color, pixel).rgb;
         imageStore(color, pixel, vec4(min(surface * transmittance + in_scatter, vec3(65504.0f)), 1.0f));
         return;
@@ -63,6 +69,7 @@ void main() {
     // Sky: scattered light of all orders, marched along the ray with the exact azimuth
     // (sky steps > 0) or from the azimuth-mean tables.
     uint sky_steps = uint(sky.cascade_params.z);
+    p += dir * t_start;
     vec3 L;
     if (sky_steps > 0u) {
         L = atmosphere_sky_seen_from_marched(atm, p, dir, vec3(sky.sun_direction),

@@ -260,6 +260,29 @@ vec3 atmosphere_multiple_scattering(AtmosphereParams atm, float r, float mu_s) {
     return br_multiple_scattering_lut(atmosphere_multiple_scattering_uv(atm, r, mu_s));
 }
 
+// The air's in-scatter per metre at the scene point p towards a viewer looking along dir,
+// from a directional light (unit direction l, illuminance e at the top of the atmosphere)
+// of which the fraction `visibility` reaches p past the scene: single scattering with the
+// Rayleigh and Mie phases through the transmittance to the light, plus the orders >= 2 of
+// Hillaire's table (diffuse, unshadowed). `extinction` is the air's at p. This is one step
+// of atmosphere_in_scatter_march, for the froxel volume's aerial perspective.
+vec3 atmosphere_in_scatter_at(AtmosphereParams atm, vec3 p, vec3 dir, vec3 l, vec3 e,
+                              float visibility, BR_OUT(vec3) extinction) {
+    float h = atmosphere_altitude_of(atm, p);
+    float r = atm.radii.x + h;
+    vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
+    float mu_s = atmosphere_clamp_cosine(dot(c, l) / length(c));
+    float nu = atmosphere_clamp_cosine(dot(dir, l));
+    vec3 sigma_r;
+    vec3 sigma_m;
+    atmosphere_scattering_rayleigh_mie(atm, h, sigma_r, sigma_m);
+    float rc = atmosphere_clamp_radius(atm, r);
+    vec3 sun = atmosphere_transmittance_to_sun(atm, rc, mu_s) * visibility;
+    extinction = atmosphere_extinction(atm, h);
+    return e * ((sigma_r * rayleigh_phase(nu) + sigma_m * atmosphere_mie_phase(atm, nu)) * sun +
+                (sigma_r + sigma_m) * atmosphere_multiple_scattering(atm, rc, mu_s));
+}
+
 // The orders >= 2 seen along (r, mu) with the sun at (mu_s, nu): the integral to the ground
 // or the top of T(x, y) sigma_s(y) Psi_ms(y) dt, with the energy-conserving step of
 // integration.h at each of `steps` segments' midpoint (the transmittance accumulated along

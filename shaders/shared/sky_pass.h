@@ -19,7 +19,9 @@ struct SkyConstants {
     vec4 cascade_center[4]; // the host's sun cascades (shared/shadow_cascades.h)
     vec4 cascade_far;       // view-axis distance where each cascade ends (m)
     vec4 cascade_params;    // x resolution (texels); y aerial-perspective steps;
-                            // z sky march steps (0: the sky from the 3D tables)
+                            // z sky march steps (0: the sky from the 3D tables);
+                            // w view-axis depth where the pass starts (m): the froxel
+                            // volume's far end when it holds the air in front, else 0
     vec4 cascade_light;     // xyz the light the cascades follow; w 1 when the moon
 };
 BR_STATIC_ASSERT_SIZE(SkyConstants, 64 + 14 * 16);

@@ -50,13 +50,19 @@ Scene apply_render_options(const Scene& scene, const RenderOptions& options) {
 
 std::vector<std::string> unrendered_features(const Scene& scene) {
     std::vector<std::string> out;
-    auto add = [&](const char* key, const char* what) {
-        out.push_back(fmt::format("{}: {}: {} not rendered by the real-time path yet (brume "
-                                  "reference renders them)",
-                                  scene.source, key, what));
-    };
-    if (scene.media.height_fog.enabled) add("/media/height_fog", "height fog is");
-    if (!scene.media.volumes.empty()) add("/media/volumes", "medium volumes are");
+    // The froxel volume's extinction is monochrome (the talk's layout): a volume whose
+    // sigma_s + sigma_a differs between channels is rendered with their mean.
+    for (std::size_t i = 0; i < scene.media.volumes.size(); ++i) {
+        const MediumVolume& v = scene.media.volumes[i];
+        const glm::vec3 t = v.sigma_s + v.sigma_a;
+        const float mean = (t.x + t.y + t.z) / 3.0f;
+        if (std::abs(t.x - mean) > 0.01f * mean || std::abs(t.y - mean) > 0.01f * mean ||
+            std::abs(t.z - mean) > 0.01f * mean)
+            out.push_back(fmt::format("{}: /media/volumes/{}: coloured extinction is rendered "
+                                      "with its mean over R, G, B by the real-time path (brume "
+                                      "reference renders it per channel)",
+                                      scene.source, i));
+    }
     return out;
 }
 

@@ -10,7 +10,8 @@ SkyPass::SkyPass(gpu::Context& context) : context_(context) {
 }
 
 shd::SkyConstants SkyPass::constants(const shd::HostFrameConstants& host, const SunDesc& sun,
-                                     const MoonDesc& moon, std::uint32_t sky_steps) {
+                                     const MoonDesc& moon, std::uint32_t sky_steps,
+                                     float start_depth_m) {
     shd::SkyConstants k{};
     k.inv_view_proj = host.inv_view_proj;
     k.camera_position = host.camera_position;
@@ -19,7 +20,7 @@ shd::SkyConstants SkyPass::constants(const shd::HostFrameConstants& host, const 
     for (int i = 0; i < 4; ++i) k.cascade_center[i] = host.cascade_center[i];
     k.cascade_far = host.cascade_far;
     k.cascade_light = host.cascade_light;
-    k.cascade_params = glm::vec4(host.cascade_params.x, float(k_aerial_steps), float(sky_steps), 0.0f);
+    k.cascade_params = glm::vec4(host.cascade_params.x, float(k_aerial_steps), float(sky_steps), start_depth_m);
     k.sun_direction = glm::vec4(glm::normalize(sun.direction),
                                 std::cos(glm::radians(sun.angular_radius_deg)));
     k.sun_illuminance = glm::vec4(sun.color * sun.illuminance_lux, 0.0f);

@@ -25,8 +25,11 @@ public:
     // azimuth at every point); 0: they read the 3D tables, which hold the mean over
     // azimuths (Elek 2009): three texture reads instead of the march, but wrong towards
     // and away from a low sun (docs/pipeline.md).
+    // start_depth_m: the view-axis depth where the pass starts (the froxel volume's far
+    // end when it holds the air in front; nearer surfaces are then left alone), else 0.
     static shd::SkyConstants constants(const shd::HostFrameConstants& host, const SunDesc& sun,
-                                       const MoonDesc& moon, std::uint32_t sky_steps);
+                                       const MoonDesc& moon, std::uint32_t sky_steps,
+                                       float start_depth_m = 0.0f);
 
     // depth: R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and written;
     // cascades: the host's R32_SFLOAT sun cascades (shared/shadow_cascades.h).

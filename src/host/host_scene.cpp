@@ -5,6 +5,7 @@
 #include "brume/error.h"
 #include "host/host_passes.h"
 #include "host/host_state.h"
+#include "io/image_io.h"
 
 namespace brume {
 
@@ -90,6 +91,11 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
             context, scene.atmosphere, scene.sun, scene.moon);
         s.sky_pass = std::make_unique<atmosphere::SkyPass>(context);
     }
+    if (scene.media.height_fog.enabled || !scene.media.volumes.empty() || scene.atmosphere.enabled) {
+        s.froxels = std::make_unique<froxel::FroxelVolume>(context, scene, width, height,
+                                                           froxel::froxel_settings(scene.quality));
+        s.froxels->set_point_lights(s.data.lights);
+    }
 }
 
 HostScene::~HostScene() = default;
@@ -124,13 +130,30 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     // and the atmosphere do not change within a scene here).
     if (s.atmosphere_luts) s.atmosphere_luts->record_update(rec);
     record_lighting_pass(rec, s, depth, color);
-    if (s.atmosphere_luts && s.sky_pass_enabled) {
-        s.sky_pass->record(rec, *s.atmosphere_luts,
-                           atmosphere::SkyPass::constants(s.constants, s.scene.sun, s.scene.moon,
-                                                          s.sky_scattering == HostScene::SkyScattering::tables
-                                                              ? 0u
-                                                              : s.settings.sky_steps),
-                           depth, color, s.cascades);
+    const bool froxels = s.froxels && s.froxels_enabled;
+    const std::uint32_t sky_steps =
+        s.sky_scattering == HostScene::SkyScattering::tables ? 0u : s.settings.sky_steps;
+    // The sky pass starts where the froxel volume (which holds the air in front) ends.
+    const shd::SkyConstants sky =
+        atmosphere::SkyPass::constants(s.constants, s.scene.sun, s.scene.moon, sky_steps,
+                                       froxels ? s.froxels->settings().far_m : 0.0f);
+    if (s.atmosphere_luts && s.sky_pass_enabled)
+        s.sky_pass->record(rec, *s.atmosphere_luts, sky, depth, color, s.cascades);
+    if (froxels) {
+        froxel::FroxelFrame f;
+        f.camera = s.camera;
+        f.previous = s.previous_camera;
+        f.history_valid = s.has_previous && !s.froxel_history_reset;
+        f.pre_exposure = io::exposure_scale_from_ev100(s.scene.camera.exposure_ev100);
+        f.previous_pre_exposure = f.pre_exposure;
+        f.frame_index = frame_index;
+        f.sky = &sky;
+        f.depth = &depth;
+        f.color = &color;
+        f.cascades = &s.cascades;
+        f.atmosphere = s.atmosphere_luts.get();
+        s.froxels->record(rec, f);
+        s.froxel_history_reset = false;
     }
     for (gpu::Image* target : {targets.depth, targets.color})
         if (target)
@@ -141,6 +164,14 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
 }
 
 void HostScene::set_sky_pass(bool enabled) { state_->sky_pass_enabled = enabled; }
+void HostScene::set_froxel_fog(bool enabled) { state_->froxels_enabled = enabled; }
+void HostScene::reset_history() { state_->froxel_history_reset = true; }
+void HostScene::set_fog_volumes(std::span<const MediumVolume> volumes) {
+    if (!state_->froxels)
+        throw Error("HostScene::set_fog_volumes: the scene has no froxel volume (give it fog, a "
+                    "volume or an atmosphere)");
+    state_->froxels->set_fog_volumes(volumes);
+}
 void HostScene::set_sky_scattering(SkyScattering scattering) { state_->sky_scattering = scattering; }
 const CameraState& HostScene::camera() const { return state_->camera; }
 const CameraState& HostScene::previous_camera() const { return state_->previous_camera; }

@@ -8,6 +8,7 @@
 
 #include "atmosphere/atmosphere_luts.h"
 #include "atmosphere/sky_pass.h"
+#include "froxel/froxel_volume.h"
 #include "brume/host_scene.h"
 #include "gpu/recorder.h"
 #include "scene/terrain.h"
@@ -59,6 +60,12 @@ struct HostSceneState {
     std::unique_ptr<atmosphere::SkyPass> sky_pass;
     bool sky_pass_enabled = true;
     HostScene::SkyScattering sky_scattering = HostScene::SkyScattering::marched;
+
+    // The froxel volume, when the scene has fog or an atmosphere: the media and the air
+    // between the camera and each pixel, up to 10 km.
+    std::unique_ptr<froxel::FroxelVolume> froxels;
+    bool froxels_enabled = true;
+    bool froxel_history_reset = false;
 
     CameraState camera, previous_camera;
     bool has_previous = false;

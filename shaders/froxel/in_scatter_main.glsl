@@ -1,0 +1,41 @@
+// The in-scatter & extinction pass (included by in_scatter.comp and
+// in_scatter_atmosphere.comp, which defines BR_FROXEL_ATMOSPHERE first).
+#include "froxel/froxel_common.glsl"
+#include "shared/host_scene.h"
+#include "shared/phase.h"
+#include "shared/sky_pass.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(std140, set = 0, binding = 1) uniform Sky { SkyConstants sky; };
+layout(rgba16f, set = 0, binding = 2) readonly uniform image3D media;
+layout(rgba16f, set = 0, binding = 3) readonly uniform image3D radiance;
+layout(rgba8, set = 0, binding = 4) readonly uniform image3D phase_image;
+layout(rgba16f, set = 0, binding = 5) writeonly uniform image3D out_in_scatter;
+layout(rgba16f, set = 0, binding = 6) writeonly uniform image3D out_extinction;
+
+#ifdef BR_FROXEL_ATMOSPHERE
+#include "shared/atmosphere.h"
+layout(std140, set = 0, binding = 7) uniform Atmosphere { AtmosphereParams atm; };
+layout(set = 0, binding = 8) uniform sampler2D transmittance_lut;
+layout(set = 0, binding = 9) uniform sampler2D multiple_scattering_lut;
+layout(set = 0, binding = 10) uniform sampler2D sky_irradiance_lut;
+vec3 br_transmittance_lut(vec2 uv) { return textureLod(transmittance_lut, uv, 0.0f).rgb; }
+vec3 br_multiple_scattering_lut(vec2 uv) { return textureLod(multiple_scattering_lut, uv, 0.0f).rgb; }
+vec3 br_sky_irradiance_lut(vec2 uv) { return textureLod(sky_irradiance_lut, uv, 0.0f).rgb; }
+AtmosphereParams br_atmosphere() { return atm; }
+#define BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT
+#include "shared/atmosphere_lut_body.h"
+#endif
+
+#include "shared/froxel_in_scatter_body.h"
+
+void main() {
+    ivec3 f = ivec3(gl_GlobalInvocationID);
+    if (any(greaterThanEqual(uvec3(f), froxel.grid.xyz))) return;
+    vec3 phase = imageLoad(phase_image, f).xyz * vec3(2.0f, 2.0f, 1.0f) - vec3(1.0f, 1.0f, 0.0f);
+    vec4 in_scatter;
+    vec4 extinction;
+    froxel_in_scatter(f, imageLoad(media, f), imageLoad(radiance, f), phase, in_scatter, extinction);
+    imageStore(out_in_scatter, f, in_scatter);
+    imageStore(out_extinction, f, extinction);
+}

@@ -1,0 +1,51 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Froxel populate: at a jittered point in each froxel, the media (scattering, monochrome
+// extinction, phase) without the atmosphere, the in-scatter of everything but the
+// directional lights over the extinction (ambient, point lights, emission), and the
+// visibility of the cascades' light; blended with the previous frame's values reprojected
+// to this froxel (the talk: temporal accumulation here, none in the in-scatter pass).
+#include "froxel/froxel_common.glsl"
+#include "shared/height_fog.h"
+#include "shared/host_scene.h"
+#include "shared/phase.h"
+#include "shared/sky_pass.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(std430, set = 0, binding = 1) readonly buffer Volumes { GpuFogVolume volumes[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Lights { GpuPointLight lights[]; };
+layout(std140, set = 0, binding = 3) uniform Sky { SkyConstants sky; };
+layout(r32f, set = 0, binding = 4) readonly uniform image2DArray cascades;
+layout(set = 0, binding = 5) uniform sampler3D prev_media;
+layout(set = 0, binding = 6) uniform sampler3D prev_radiance;
+layout(rgba16f, set = 0, binding = 7) writeonly uniform image3D out_media;     // sigma_s, sigma_t
+layout(rgba16f, set = 0, binding = 8) writeonly uniform image3D out_radiance;  // S / sigma_t, visibility
+layout(rgba8, set = 0, binding = 9) writeonly uniform image3D out_phase;       // g0, g1, w
+
+GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
+GpuPointLight br_point_light(uint i) { return lights[i]; }
+float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
+#include "shared/froxel_media_body.h"
+#include "shared/sky_pass_body.h"
+#include "shared/froxel_populate_body.h"
+
+void main() {
+    ivec3 f = ivec3(gl_GlobalInvocationID);
+    if (any(greaterThanEqual(uvec3(f), froxel.grid.xyz))) return;
+    vec4 media;
+    vec4 radiance;
+    vec3 phase;
+    froxel_populate(f, media, radiance, phase);
+    // History: the froxel centre, where it was last frame.
+    if (froxel.jitter.w > 0.0f && froxel.prev_camera_position.w > 0.5f) {
+        vec3 uvw = froxel_previous_uvw(froxel, froxel_world_position(froxel, vec3(f) + vec3(0.5f)));
+        if (all(greaterThanEqual(uvw, vec3(0.0f))) && all(lessThanEqual(uvw, vec3(1.0f)))) {
+            vec4 h_media = textureLod(prev_media, uvw, 0.0f);
+            vec4 h_radiance = textureLod(prev_radiance, uvw, 0.0f);
+            froxel_blend_history(h_media, h_radiance, media, radiance);
+        }
+    }
+    imageStore(out_media, f, media);
+    imageStore(out_radiance, f, radiance);
+    imageStore(out_phase, f, vec4(phase * vec3(0.5f, 0.5f, 1.0f) + vec3(0.5f, 0.5f, 0.0f), 0.0f));
+}

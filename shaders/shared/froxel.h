@@ -1,0 +1,118 @@
+// The froxel volume's layout, shared by its compute shaders and the C++ side: constants,
+// the injected fog volumes, and the mapping between froxels and the world.
+//
+// The grid follows the camera's unjittered frustum: x, y over the screen in tiles of
+// `grid.w` pixels, z over view-axis depth with the talk's distribution (froxel_depth.h) from
+// the near plane to `depth.f` (10 km by default). Froxel (i, j, k) covers slice coordinates
+// [k / D, (k + 1) / D]; the integrated textures hold at texel k what the view ray has
+// gathered up to the slice's far end.
+//
+// Radiance-like values (the populate radiance, the in-scatter, the integrated light) are
+// stored pre-exposed (times `pre_exposure`, the host's exposure scale) and media
+// coefficients times BR_FROXEL_MEDIA_SCALE, so both sit in the well-resolved range of
+// half floats: a sun's forward in-scatter (~1e5 cd/m^2) and a 1e-6 /m haze alike.
+#ifndef BRUME_SHARED_FROXEL_H
+#define BRUME_SHARED_FROXEL_H
+
+#include "shared/common.h"
+#include "shared/froxel_depth.h"
+
+BR_NAMESPACE_BEGIN
+
+BR_CONST float BR_FROXEL_MEDIA_SCALE = 1024.0f;  // stored coefficient = (1/m) x scale
+
+struct FroxelConstants {
+    mat4 inv_view_proj;          // clip -> world of this frame's unjittered camera
+    mat4 prev_view_proj;         // world -> clip of the previous frame's unjittered camera
+    vec4 camera_position;        // xyz; w near plane distance (m)
+    vec4 camera_forward;         // xyz unit view axis
+    vec4 prev_camera_position;   // xyz; w 1 when the history may be used (0: cut, first frame)
+    vec4 prev_camera_forward;    // xyz
+    uvec4 grid;                  // froxels x, y; slices; w tile size (pixels)
+    vec4 screen;                 // width, height (pixels), 1 / width, 1 / height
+    FroxelDepthParams depth;     // slice distribution over view-axis depth
+    vec4 jitter;                 // xyz sample offset within the froxel (froxels, in [-0.5, 0.5));
+                                 // w history weight (0: no history)
+    vec4 exposure;               // x pre-exposure; y previous frame's (history rescale);
+                                 // z sky ambient on/off with an atmosphere (1/0)
+    vec4 sky_luminance;          // rgb constant ambient of the upper hemisphere (cd/m^2)
+    vec4 ground_luminance;       // rgb constant ambient of the lower hemisphere (cd/m^2)
+    vec4 height_fog;             // x extinction at base (1/m), y falloff (1/m), z base height (m),
+                                 // w 1 when enabled
+    vec4 height_fog_albedo;      // rgb single-scattering albedo
+    vec4 height_fog_phase;       // g0, g1, weight of g1
+    uvec4 counts;                // point lights, fog volumes, atmosphere (0/1), frame index
+};
+BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 14 * 16 + 32);
+
+// An injected fog volume (the talk's VolumetricFogInjectInstanceData): a homogeneous medium
+// in a box turned about y, or a sphere.
+struct GpuFogVolume {
+    vec4 center_shape;  // xyz centre (m); w 0 box, 1 sphere
+    vec4 extent;        // xyz box half extents (m); w sphere radius (m)
+    vec4 rotation;      // x cos, y sin of the box's turn about y; zw unused
+    vec4 scattering;    // rgb sigma_s (1/m); w monochrome sigma_t (1/m)
+    vec4 emission;      // rgb sigma_a L_e (per metre: the radiance it adds per metre)
+    vec4 phase;         // g0, g1, weight of g1; w unused
+};
+BR_STATIC_ASSERT_SIZE(GpuFogVolume, 96);
+
+// View-axis depth of the slice coordinate z01 in [0, 1].
+BR_INLINE float froxel_slice_depth(FroxelConstants k, float z01) {
+    return froxel_depth_from_z01(k.depth, z01);
+}
+
+// World position of the froxel coordinate f (in froxels: the centre of froxel (i, j, k) is
+// (i, j, k) + 0.5): the screen point f.xy * tile on the near plane, pushed along its ray to
+// the view-axis depth of slice coordinate f.z / D.
+BR_INLINE vec3 froxel_world_position(FroxelConstants k, vec3 f) {
+    vec2 pixel = vec2(f.x, f.y) * float(k.grid.w);
+    vec2 ndc = pixel * vec2(k.screen.z, k.screen.w) * 2.0f - vec2(1.0f);
+    vec4 near_point = k.inv_view_proj * vec4(ndc.x, ndc.y, 1.0f, 1.0f);
+    vec3 on_near = vec3(near_point) / near_point.w;
+    vec3 cam = vec3(k.camera_position);
+    float depth = froxel_slice_depth(k, f.z / float(k.grid.z));
+    return cam + (on_near - cam) * (depth / k.camera_position.w);
+}
+
+// Texture coordinate in the previous frame's grid of the world point p, or a coordinate
+// outside [0, 1]^3 when p was outside last frame's volume (or behind its camera).
+BR_INLINE vec3 froxel_previous_uvw(FroxelConstants k, vec3 p) {
+    vec4 clip = k.prev_view_proj * vec4(p.x, p.y, p.z, 1.0f);
+    if (clip.w <= 0.0f) return vec3(-1.0f);
+    vec2 ndc = vec2(clip.x, clip.y) / clip.w;
+    vec2 pixel = (ndc * 0.5f + vec2(0.5f)) * vec2(k.screen.x, k.screen.y);
+    float depth = dot(p - vec3(k.prev_camera_position), vec3(k.prev_camera_forward));
+    float z01 = froxel_z01_from_depth(k.depth, depth);
+    return vec3(pixel.x / (float(k.grid.w) * float(k.grid.x)), pixel.y / (float(k.grid.w) * float(k.grid.y)),
+                z01);
+}
+
+// Share of the light scattered towards a viewer (looking along view_dir) that comes from
+// the upper hemisphere, for a dual-lobe HG phase under light that is uniform over each
+// hemisphere. Exact for view_dir.y = +-1 (the forward hemisphere's share of an HG lobe,
+// (1 + g) / (2 g) - (1 - g^2) / (2 g sqrt(1 + g^2))) and isotropic phases, linear in
+// view_dir.y between (exact for phases linear in cos theta); tests/froxel measures the rest.
+BR_INLINE float froxel_hg_forward_share(float g) {
+    if (abs(g) < 1e-3f) return 0.5f + 0.75f * g * (1.0f - g * g / 3.0f);
+    return (1.0f + g) / (2.0f * g) - (1.0f - g * g) / (2.0f * g * sqrt(1.0f + g * g));
+}
+BR_INLINE float froxel_upper_share(vec3 phase, float view_dir_y) {
+    float h = mix(froxel_hg_forward_share(phase.x), froxel_hg_forward_share(phase.y), phase.z);
+    return clamp(0.5f + (h - 0.5f) * view_dir_y, 0.0f, 1.0f);
+}
+
+// Finite and within half-float range, so that no NaN, Inf or overflow ever reaches the
+// history (a single one would stay there for good).
+BR_INLINE vec4 froxel_sanitize(vec4 v) {
+    vec4 r = v;
+    for (int c = 0; c < 4; ++c) {
+        float x = r[c];
+        r[c] = (x >= 0.0f && x <= 65504.0f) ? x : (x > 65504.0f ? 65504.0f : 0.0f);  // NaN fails both
+    }
+    return r;
+}
+
+BR_NAMESPACE_END
+
+#endif

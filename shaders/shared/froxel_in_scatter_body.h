@@ -1,0 +1,76 @@
+// The in-scatter & extinction pass's work for one froxel, shared with its CPU reference.
+// A function body header; the includer has `FroxelConstants froxel` and `SkyConstants sky`
+// (the directional lights and which one the cascades follow), and with BR_FROXEL_ATMOSPHERE
+// the atmosphere's body (atmosphere_lut_body.h with the multiple-scattering and
+// sky-irradiance tables) and `AtmosphereParams br_atmosphere()`.
+
+// A directional light's illuminance at p: at the top of the atmosphere times the
+// transmittance to it (the planet hides it below the horizon), or the scene's constant.
+vec3 froxel_light_illuminance(vec3 p, vec3 l, vec3 e) {
+#ifdef BR_FROXEL_ATMOSPHERE
+    AtmosphereParams atm = br_atmosphere();
+    float r = atmosphere_clamp_radius(atm, atm.radii.x + atmosphere_altitude_of(atm, p));
+    vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
+    return e * atmosphere_transmittance_to_sun(atm, r, atmosphere_clamp_cosine(dot(c, l) / length(c)));
+#else
+    BR_UNUSED(p);
+    BR_UNUSED(l);
+    return e;
+#endif
+}
+
+// Froxel f from the populate pass's media, radiance and phase: in_scatter = (all in-scatter
+// per metre) / (RGB extinction), pre-exposed; extinction = RGB extinction (media plus, with
+// an atmosphere, its Rayleigh, Mie and ozone) x BR_FROXEL_MEDIA_SCALE. At the froxel's
+// centre: the directional lights' phase depends on the view angle, and nothing of this
+// pass is accumulated over frames (it would smear as the camera turns).
+void froxel_in_scatter(ivec3 f, vec4 media, vec4 radiance, vec3 phase, BR_OUT(vec4) in_scatter,
+                       BR_OUT(vec4) extinction) {
+    vec3 p = froxel_world_position(froxel, vec3(f) + vec3(0.5f));
+    vec3 view_dir = normalize(p - vec3(froxel.camera_position));
+    vec3 sigma_s = vec3(media) * (1.0f / BR_FROXEL_MEDIA_SCALE);
+    float sigma_t = media.w * (1.0f / BR_FROXEL_MEDIA_SCALE);
+    float visibility = radiance.w;
+    bool moon_key = sky.cascade_light.w > 0.5f;
+    bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
+    vec3 S = vec3(radiance) * (sigma_t / froxel.exposure.x);
+    vec3 l = vec3(sky.sun_direction);
+    S += sigma_s * froxel_light_illuminance(p, l, vec3(sky.sun_illuminance)) *
+         (dual_hg_phase(dot(view_dir, l), phase.x, phase.y, phase.z) * (moon_key ? 1.0f : visibility));
+    vec3 m = vec3(sky.moon_direction);
+    if (moon)
+        S += sigma_s * froxel_light_illuminance(p, m, vec3(sky.moon_illuminance)) *
+             (dual_hg_phase(dot(view_dir, m), phase.x, phase.y, phase.z) * (moon_key ? visibility : 1.0f));
+    vec3 sigma_t_rgb = vec3(sigma_t);
+#ifdef BR_FROXEL_ATMOSPHERE
+    // Aerial perspective: the air's own scattering and extinction, the same maths and
+    // coefficients as the tables.
+    AtmosphereParams atm = br_atmosphere();
+    vec3 air_extinction;
+    S += atmosphere_in_scatter_at(atm, p, view_dir, l, vec3(sky.sun_illuminance),
+                                  moon_key ? 1.0f : visibility, air_extinction);
+    if (moon) {
+        vec3 unused;
+        S += atmosphere_in_scatter_at(atm, p, view_dir, m, vec3(sky.moon_illuminance),
+                                      moon_key ? visibility : 1.0f, unused);
+    }
+    sigma_t_rgb += air_extinction;
+    // The media's ambient from the sky: the sky irradiance table (all orders) as a uniform
+    // upper hemisphere of radiance E / pi, for the sun and the moon.
+    if (froxel.exposure.z > 0.5f) {
+        float r = atm.radii.x + atmosphere_altitude_of(atm, p);
+        vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
+        float up = froxel_upper_share(phase, view_dir.y);
+        vec3 E = vec3(sky.sun_illuminance) *
+                 br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, l) / length(c))));
+        if (moon)
+            E += vec3(sky.moon_illuminance) *
+                 br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, m) / length(c))));
+        S += sigma_s * E * (BR_INV_PI * up);
+    }
+#endif
+    vec3 over_t = vec3(0.0f);
+    for (int c = 0; c < 3; ++c) over_t[c] = sigma_t_rgb[c] > 0.0f ? S[c] / sigma_t_rgb[c] : 0.0f;
+    in_scatter = froxel_sanitize(vec4(over_t * froxel.exposure.x, 0.0f));
+    extinction = froxel_sanitize(vec4(sigma_t_rgb * BR_FROXEL_MEDIA_SCALE, 0.0f));
+}

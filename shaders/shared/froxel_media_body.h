@@ -1,0 +1,94 @@
+// The froxel volume's media and lighting at a point, shared by the populate and in-scatter
+// shaders and their CPU references. A function *body* header (see scene_sdf_body.h); the
+// includer defines
+//   FroxelConstants froxel;                     the volume's constants
+//   GpuFogVolume br_fog_volume(uint index);     index < froxel.counts.y
+//   GpuPointLight br_point_light(uint index);   index < froxel.counts.x
+// and includes shared/froxel.h, shared/height_fog.h, shared/phase.h and shared/host_scene.h
+// (for GpuPointLight) first.
+
+// The media at p: scattering (rgb), monochrome extinction and emission (sigma_a L_e, rgb)
+// summed over the height fog and the fog volumes that contain p, and the phase function's
+// parameters weighted by each medium's scattering (exact where one medium scatters). The
+// height fog's extinction is given: the populate pass passes its exact mean over the
+// froxel's depth segment (froxel_height_fog_mean), so that however fast it falls off
+// within a slice the froxels' optical depth is the analytic one.
+struct FroxelMedia {
+    vec3 scattering;
+    float extinction;
+    vec3 emission;
+    vec3 phase;  // g0, g1, weight of g1
+};
+
+bool froxel_volume_contains(GpuFogVolume v, vec3 p) {
+    vec3 d = p - vec3(v.center_shape);
+    if (v.center_shape.w > 0.5f) return dot(d, d) <= v.extent.w * v.extent.w;
+    // Into the box's frame: undo its turn about y.
+    vec3 local = vec3(v.rotation.x * d.x + v.rotation.y * d.z, d.y, -v.rotation.y * d.x + v.rotation.x * d.z);
+    vec3 q = abs(local) - vec3(v.extent);
+    return max(q.x, max(q.y, q.z)) <= 0.0f;
+}
+
+FroxelMedia froxel_media_at(vec3 p, float height_fog_extinction) {
+    FroxelMedia m;
+    m.scattering = vec3(0.0f);
+    m.extinction = 0.0f;
+    m.emission = vec3(0.0f);
+    vec3 phase_sum = vec3(0.0f);
+    float phase_weight = 0.0f;
+    // Below 1e-20 /m (an optical depth of 1e-16 over the whole volume) the fog is nothing:
+    // cut there, before GPUs that flush denormals and CPUs that keep them disagree.
+    if (froxel.height_fog.w > 0.5f && height_fog_extinction > 1e-20f) {
+        float sigma_t = height_fog_extinction;
+        vec3 sigma_s = vec3(froxel.height_fog_albedo) * sigma_t;
+        m.scattering += sigma_s;
+        m.extinction += sigma_t;
+        float w = br_luminance(sigma_s);
+        phase_sum += vec3(froxel.height_fog_phase) * w;
+        phase_weight += w;
+    }
+    for (uint i = 0u; i < froxel.counts.y; ++i) {
+        GpuFogVolume v = br_fog_volume(i);
+        if (!froxel_volume_contains(v, p)) continue;
+        vec3 sigma_s = vec3(v.scattering);
+        m.scattering += sigma_s;
+        m.extinction += v.scattering.w;
+        m.emission += vec3(v.emission);
+        float w = br_luminance(sigma_s);
+        phase_sum += vec3(v.phase) * w;
+        phase_weight += w;
+    }
+    m.phase = phase_weight > 0.0f ? phase_sum / phase_weight : vec3(0.0f);
+    return m;
+}
+
+// The height fog's mean extinction over the segment [a, b] of a ray: its closed-form
+// optical depth over the length (the density at a where the segment is empty).
+float froxel_height_fog_mean(vec3 a, vec3 b) {
+    vec3 d = b - a;
+    float len = length(d);
+    if (!(len > 1e-6f))
+        return height_fog_density(a.y, froxel.height_fog.x, froxel.height_fog.y, froxel.height_fog.z);
+    return height_fog_optical_depth(a, d / len, len, froxel.height_fog.x, froxel.height_fog.y,
+                                    froxel.height_fog.z) / len;
+}
+
+// In-scattered light per metre at p from everything but the directional lights: the
+// constant sky and ground ambient (their share by the phase), the point lights
+// (unshadowed: the library sees no shadow maps of them), and emission.
+vec3 froxel_other_in_scatter(vec3 p, vec3 view_dir, FroxelMedia m) {
+    float up = froxel_upper_share(m.phase, view_dir.y);
+    vec3 S = m.scattering * (vec3(froxel.sky_luminance) * up + vec3(froxel.ground_luminance) * (1.0f - up));
+    for (uint i = 0u; i < froxel.counts.x; ++i) {
+        GpuPointLight light = br_point_light(i);
+        vec3 to_light = vec3(light.position_range) - p;
+        float dist = length(to_light);
+        if (dist >= light.position_range.w || dist < 1e-4f) continue;
+        float x = dist / light.position_range.w;
+        float x2 = x * x;
+        float window = clamp(1.0f - x2 * x2, 0.0f, 1.0f);
+        float phase = dual_hg_phase(dot(view_dir, to_light / dist), m.phase.x, m.phase.y, m.phase.z);
+        S += m.scattering * vec3(light.intensity) * (phase * window * window / (dist * dist));
+    }
+    return S + m.emission;
+}

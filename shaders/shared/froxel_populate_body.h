@@ -1,0 +1,47 @@
+// The populate pass's work for one froxel, shared with its CPU reference. A function body
+// header, included after froxel_media_body.h and sky_pass_body.h (for the cascades' light
+// visibility of a point in the air, read through `SkyConstants sky`).
+
+// Froxel f (integer coordinate): media = (sigma_s, sigma_t) x BR_FROXEL_MEDIA_SCALE;
+// radiance = (in-scatter of the ambient, point lights and emission over sigma_t, pre-exposed;
+// the cascades' light visibility); phase = the dual-lobe parameters; at the froxel's
+// jittered sample point.
+void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(vec3) phase) {
+    vec3 j = vec3(froxel.jitter);
+    vec3 p = froxel_world_position(froxel, vec3(f) + vec3(0.5f) + j);
+    vec3 view_dir = normalize(p - vec3(froxel.camera_position));
+    // The height fog over the froxel's whole depth segment along the jittered ray.
+    vec2 xy = vec2(float(f.x) + 0.5f + j.x, float(f.y) + 0.5f + j.y);
+    float fog = froxel_height_fog_mean(froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z))),
+                                       froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z) + 1.0f)));
+    FroxelMedia m = froxel_media_at(p, fog);
+    vec3 S = froxel_other_in_scatter(p, view_dir, m);
+    vec3 over_t = m.extinction > 0.0f ? S / m.extinction : vec3(0.0f);
+    media = froxel_sanitize(vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE);
+    radiance = froxel_sanitize(vec4(over_t * froxel.exposure.x, sky_cascade_visibility(p)));
+    phase = m.phase;
+}
+
+// Blends the reprojected history (h_*) into this frame's values with the history weight
+// froxel.jitter.w. The radiance is rejected where it changed by more than half (a point
+// light that moved, switched or dimmed: no trail), the media are not (their jittered
+// edges would flicker); a non-finite history is never used.
+void froxel_blend_history(vec4 h_media, vec4 h_radiance, BR_INOUT(vec4) media, BR_INOUT(vec4) radiance) {
+    float w = froxel.jitter.w;
+    bool finite_history = true;
+    for (int c = 0; c < 4; ++c)
+        finite_history = finite_history && !isnan(h_media[c]) && !isinf(h_media[c]) &&
+                         !isnan(h_radiance[c]) && !isinf(h_radiance[c]);
+    if (!finite_history) return;
+    // Pre-exposure may change between frames: bring the history to this frame's.
+    vec3 h_light = vec3(h_radiance) * (froxel.exposure.x / max(froxel.exposure.y, 1e-30f));
+    vec3 c_light = vec3(radiance);
+    bool keep_light = true;
+    for (int c = 0; c < 3; ++c)
+        keep_light = keep_light && abs(h_light[c] - c_light[c]) <= 0.5f * max(h_light[c], c_light[c]) + 1e-6f;
+    media = mix(media, h_media, w);
+    float visibility = mix(radiance.w, h_radiance.w, w);
+    radiance = vec4(keep_light ? mix(c_light, h_light, w) : c_light, visibility);
+    media = froxel_sanitize(media);
+    radiance = froxel_sanitize(radiance);
+}

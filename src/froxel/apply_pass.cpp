@@ -1,0 +1,20 @@
+#include "froxel/froxel_passes.h"
+
+namespace brume::froxel {
+
+// The host's colour seen through the integrated volume at each pixel's depth
+// (froxel/apply.comp).
+void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth, gpu::Image& color,
+                       std::uint32_t width, std::uint32_t height) {
+    gpu::ScopedPass pass(rec, "froxel apply");
+    auto& p = rec.context().pipeline("froxel/apply");
+    rec.dispatch(p,
+                 {{0, nullptr, &r.constants},
+                  {1, &r.scatter},
+                  {2, &r.extinction},
+                  {3, &scene_depth},
+                  {4, &color}},
+                 nullptr, 0, p.groups_for({width, height, 1}));
+}
+
+}  // namespace brume::froxel

@@ -1,0 +1,230 @@
+#include "froxel/froxel_volume.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "brume/error.h"
+#include "froxel/froxel_passes.h"
+#include "gpu/context_state.h"
+
+namespace brume::froxel {
+
+FroxelSettings froxel_settings(Quality quality) {
+    // Tiles of 16, 12, 8 and 6 pixels: at 1920x1080, 120x68, 160x90 (the talk's), 240x135
+    // and 320x180 columns.
+    switch (quality) {
+        case Quality::low: return {16, 48, 10000.0f, 0.1f, 0.9f};
+        case Quality::medium: return {12, 64, 10000.0f, 0.1f, 0.9f};
+        case Quality::high: return {8, 64, 10000.0f, 0.1f, 0.9f};
+        case Quality::ultra: return {6, 96, 10000.0f, 0.1f, 0.9f};
+    }
+    return {};
+}
+
+namespace {
+
+bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Radical inverse of i in `base`: the Halton sequence.
+float halton(std::uint32_t i, std::uint32_t base) {
+    float f = 1.0f, r = 0.0f;
+    while (i > 0) {
+        f /= float(base);
+        r += f * float(i % base);
+        i /= base;
+    }
+    return r;
+}
+
+gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat format, glm::uvec3 size) {
+    gpu::ImageDesc d;
+    d.name = name;
+    d.format = format;
+    d.kind = size.z > 1 ? gpu::ImageKind::image3d : gpu::ImageKind::image2d;
+    d.width = size.x;
+    d.height = size.y;
+    d.depth = size.z;
+    return gpu::Image::create(ctx, d);
+}
+
+}  // namespace
+
+void validate_fog_volume(const MediumVolume& v, const std::string& where) {
+    auto fail = [&](const char* key, const std::string& why) {
+        throw Error(fmt::format("{}: {}: {}", where, key, why));
+    };
+    if (!finite3(v.center)) fail("center", "not finite");
+    if (v.shape == VolumeShape::box) {
+        if (!finite3(v.half_extents)) fail("half_extents", "not finite");
+        if (!(v.half_extents.x > 0.0f && v.half_extents.y > 0.0f && v.half_extents.z > 0.0f))
+            fail("half_extents", "must be positive");
+        if (!std::isfinite(v.rotation_y_deg)) fail("rotation_y", "not finite");
+    } else if (v.shape == VolumeShape::sphere) {
+        if (!std::isfinite(v.radius_m) || !(v.radius_m > 0.0f)) fail("radius", "must be positive and finite");
+    } else {
+        fail("shape", "unknown shape");
+    }
+    auto coefficient = [&](const glm::vec3& c, const char* key) {
+        if (!finite3(c)) fail(key, "not finite");
+        if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) fail(key, "must not be negative");
+    };
+    coefficient(v.sigma_s, "scattering");
+    coefficient(v.sigma_a, "absorption");
+    coefficient(v.emission, "emission");
+    for (float g : {v.phase.g0, v.phase.g1})
+        if (!(g > -1.0f && g < 1.0f)) fail("phase", "g must lie in (-1, 1)");
+    if (!(v.phase.w >= 0.0f && v.phase.w <= 1.0f)) fail("phase", "the lobe weight must lie in [0, 1]");
+}
+
+shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& v) {
+    shd::GpuFogVolume g{};
+    const bool sphere = v.shape == VolumeShape::sphere;
+    g.center_shape = glm::vec4(v.center, sphere ? 1.0f : 0.0f);
+    g.extent = glm::vec4(v.half_extents, v.radius_m);
+    const float a = glm::radians(v.rotation_y_deg);
+    g.rotation = glm::vec4(std::cos(a), std::sin(a), 0.0f, 0.0f);
+    const glm::vec3 t = v.sigma_s + v.sigma_a;
+    g.scattering = glm::vec4(v.sigma_s, (t.x + t.y + t.z) / 3.0f);
+    g.emission = glm::vec4(v.sigma_a * v.emission, 0.0f);
+    g.phase = glm::vec4(v.phase.g0, v.phase.g1, v.phase.w, 0.0f);
+    return g;
+}
+
+FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint32_t width,
+                           std::uint32_t height, const FroxelSettings& settings)
+    : context_(context), settings_(settings), width_(width), height_(height) {
+    if (width == 0 || height == 0) throw Error("froxel volume: the screen size must not be 0");
+    if (settings.tile_px == 0 || settings.slices == 0 || !(settings.far_m > 0.0f) ||
+        !(settings.depth_k > 0.0f) || !(settings.history_weight >= 0.0f && settings.history_weight < 1.0f))
+        throw Error("froxel volume: invalid settings (tile, slices, far, k or history weight)");
+    grid_ = glm::uvec3((width + settings.tile_px - 1) / settings.tile_px,
+                       (height + settings.tile_px - 1) / settings.tile_px, settings.slices);
+    height_fog_ = scene.media.height_fog;
+    sky_luminance_ = scene.sky_luminance;
+    ground_luminance_ = scene.ground_luminance;
+
+    constants_buffer_ = gpu::Buffer::create(context, "froxel constants", sizeof(shd::FroxelConstants),
+                                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    sky_buffer_ = gpu::Buffer::create(context, "froxel sky constants", sizeof(shd::SkyConstants),
+                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    const std::uint64_t volume_bytes = std::uint64_t(k_max_fog_volumes) * sizeof(shd::GpuFogVolume);
+    const std::uint64_t light_bytes = std::uint64_t(SceneLimits::max_point_lights) * sizeof(shd::GpuPointLight);
+    volume_buffer_ = gpu::Buffer::create(context, "fog volumes", volume_bytes,
+                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    light_buffer_ = gpu::Buffer::create(context, "froxel point lights", light_bytes,
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    for (int i = 0; i < 2; ++i) {
+        volume_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volumes staging {}", i), volume_bytes,
+                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
+        light_staging_[i] = gpu::Buffer::create(context, fmt::format("froxel lights staging {}", i), light_bytes,
+                                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
+    }
+    const glm::uvec3 columns(grid_.x, grid_.y, 1);
+    column_depth_ = make_image(context, "froxel column depth", VK_FORMAT_R32_SFLOAT, columns);
+    froxel_depth_ = make_image(context, "froxel depth", VK_FORMAT_R32_SFLOAT, columns);
+    for (int i = 0; i < 2; ++i) {
+        media_[i] = make_image(context, fmt::format("froxel media {}", "AB"[i]), VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
+        radiance_[i] =
+            make_image(context, fmt::format("froxel radiance {}", "AB"[i]), VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
+    }
+    phase_ = make_image(context, "froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_);
+    scatter_ = make_image(context, "froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
+    extinction_ = make_image(context, "froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
+
+    std::vector<MediumVolume> volumes = scene.media.volumes;
+    set_fog_volumes(volumes);
+}
+
+void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
+    if (volumes.size() > k_max_fog_volumes)
+        throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(), k_max_fog_volumes));
+    std::vector<shd::GpuFogVolume> gpu;
+    gpu.reserve(volumes.size());
+    for (std::size_t i = 0; i < volumes.size(); ++i) {
+        validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
+        gpu.push_back(make_gpu_fog_volume(volumes[i]));
+    }
+    volumes_ = std::move(gpu);
+}
+
+void FroxelVolume::set_point_lights(std::span<const shd::GpuPointLight> lights) {
+    if (lights.size() > SceneLimits::max_point_lights)
+        throw Error(fmt::format("froxel volume: {} point lights, at most {}", lights.size(),
+                                SceneLimits::max_point_lights));
+    lights_.assign(lights.begin(), lights.end());
+}
+
+shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) const {
+    shd::FroxelConstants k{};
+    const CameraState& cam = frame.camera;
+    k.inv_view_proj = glm::inverse(cam.view_proj);
+    k.prev_view_proj = frame.previous.view_proj;
+    k.camera_position = glm::vec4(cam.position, cam.near_m);
+    k.camera_forward = glm::vec4(cam.forward, 0.0f);
+    k.prev_camera_position = glm::vec4(frame.previous.position, frame.history_valid ? 1.0f : 0.0f);
+    k.prev_camera_forward = glm::vec4(frame.previous.forward, 0.0f);
+    k.grid = glm::uvec4(grid_, settings_.tile_px);
+    k.screen = glm::vec4(float(width_), float(height_), 1.0f / float(width_), 1.0f / float(height_));
+    k.depth = shd::froxel_depth_params(cam.near_m, settings_.far_m, settings_.depth_k);
+    // A 3D Halton point per frame (bases 2, 3, 5; 32-frame cycle) within the froxel.
+    const std::uint32_t i = frame.frame_index % 32u + 1u;
+    const float w = settings_.history_weight;
+    k.jitter = glm::vec4(halton(i, 2) - 0.5f, halton(i, 3) - 0.5f, halton(i, 5) - 0.5f, w);
+    k.exposure = glm::vec4(frame.pre_exposure, frame.previous_pre_exposure, frame.atmosphere ? 1.0f : 0.0f, 0.0f);
+    k.sky_luminance = glm::vec4(sky_luminance_, 0.0f);
+    k.ground_luminance = glm::vec4(ground_luminance_, 0.0f);
+    k.height_fog = glm::vec4(height_fog_.density_per_m, height_fog_.falloff_per_m, height_fog_.base_height_m,
+                             height_fog_.enabled ? 1.0f : 0.0f);
+    k.height_fog_albedo = glm::vec4(height_fog_.albedo, 0.0f);
+    k.height_fog_phase = glm::vec4(height_fog_.phase.g0, height_fog_.phase.g1, height_fog_.phase.w, 0.0f);
+    k.counts = glm::uvec4(std::uint32_t(lights_.size()), std::uint32_t(volumes_.size()),
+                          frame.atmosphere ? 1u : 0u, frame.frame_index);
+    return k;
+}
+
+void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
+    if (!frame.sky || !frame.depth || !frame.color || !frame.cascades)
+        throw Error("froxel volume: a frame needs the sky constants, depth, colour and cascades");
+    if (frame.depth->desc().width != width_ || frame.depth->desc().height != height_ ||
+        frame.color->desc().width != width_ || frame.color->desc().height != height_)
+        throw Error(fmt::format("froxel volume: made for {}x{}, given {}x{} depth and {}x{} colour", width_, height_,
+                                frame.depth->desc().width, frame.depth->desc().height, frame.color->desc().width,
+                                frame.color->desc().height));
+    if (!(frame.pre_exposure > 0.0f) || !std::isfinite(frame.pre_exposure))
+        throw Error("froxel volume: the pre-exposure must be positive and finite");
+    FroxelFrame f = frame;
+    f.history_valid = frame.history_valid && history_written_;
+    if (!(f.previous_pre_exposure > 0.0f) || !std::isfinite(f.previous_pre_exposure))
+        f.previous_pre_exposure = f.pre_exposure;
+    constants_ = make_constants(f);
+    rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));
+    rec.update_buffer(sky_buffer_, frame.sky, sizeof(shd::SkyConstants));
+    // This frame's volumes and lights, through the staging buffer of its parity.
+    const std::uint32_t parity = frame.frame_index & 1u;
+    if (!volumes_.empty()) {
+        const std::uint64_t bytes = volumes_.size() * sizeof(shd::GpuFogVolume);
+        std::memcpy(volume_staging_[parity].mapped(), volumes_.data(), bytes);
+        rec.copy_buffer(volume_staging_[parity], volume_buffer_, bytes);
+    }
+    if (!lights_.empty()) {
+        const std::uint64_t bytes = lights_.size() * sizeof(shd::GpuPointLight);
+        std::memcpy(light_staging_[parity].mapped(), lights_.data(), bytes);
+        rec.copy_buffer(light_staging_[parity], light_buffer_, bytes);
+    }
+    const std::uint32_t history = current_;
+    current_ ^= 1u;
+    FroxelPassResources r{constants_buffer_, sky_buffer_,   volume_buffer_,     light_buffer_,
+                          column_depth_,     froxel_depth_, media_[current_],   radiance_[current_],
+                          media_[history],   radiance_[history], phase_,        scatter_,
+                          extinction_,       grid_};
+    record_froxel_depth_pass(rec, r, *frame.depth);
+    record_populate_pass(rec, r, *frame.cascades);
+    record_in_scatter_pass(rec, r, frame.atmosphere);
+    record_integrate_pass(rec, r);
+    record_apply_pass(rec, r, *frame.depth, *frame.color, width_, height_);
+    history_written_ = true;
+}
+
+}  // namespace brume::froxel

@@ -1,0 +1,120 @@
+// The froxel volume (the talk's "Froxel Volume"): a clip-space 3D cache of media and
+// lighting over the whole view depth up to 10 km, holding the height fog, the injected fog
+// volumes and the atmosphere's aerial perspective. Each frame: froxel depth (the farthest
+// scene depth per froxel column, dilated), populate (media, the other lights' in-scatter
+// and the cascades' light visibility at a jittered point, accumulated over frames),
+// in-scatter & extinction (the directional lights through the phase function, the
+// atmosphere's air; never accumulated), integrate (front to back per column) and apply
+// (the host's colour seen through the volume at each pixel's depth).
+//
+// The class owns the volume's images and history; it reads the host's depth, colour and
+// shadow cascades and records into the host's command buffer.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "atmosphere/atmosphere_luts.h"
+#include "brume/camera.h"
+#include "brume/gpu_resources.h"
+#include "brume/scene.h"
+#include "gpu/recorder.h"
+#include "shared/froxel.h"
+#include "shared/host_scene.h"
+#include "shared/sky_pass.h"
+
+namespace brume::froxel {
+
+// What a quality preset changes: the froxel size and the slice count, never code paths.
+struct FroxelSettings {
+    std::uint32_t tile_px = 8;       // screen pixels per froxel side
+    std::uint32_t slices = 64;       // depth slices
+    float far_m = 10000.0f;          // the volume's far end (view-axis depth)
+    float depth_k = 0.1f;            // the talk's distribution shape k (1/m): first slice ~1 m
+    float history_weight = 0.9f;     // populate's temporal accumulation (0: none)
+};
+FroxelSettings froxel_settings(Quality quality);
+
+// Hard limit on injected fog volumes per frame (their buffer is sized for it).
+inline constexpr std::uint32_t k_max_fog_volumes = 4096;
+
+// Checks a fog volume as the API receives it (the scene file's checks are scene_file.cpp's):
+// throws brume::Error naming `where` (e.g. "fog volume 3") and the field when a size is not
+// positive, a coordinate, coefficient or emission not finite or a coefficient negative.
+void validate_fog_volume(const MediumVolume& volume, const std::string& where);
+
+// The injected volume in the GPU's layout (monochrome extinction: the mean of sigma_s +
+// sigma_a over R, G, B).
+shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& volume);
+
+// The inputs of one frame.
+struct FroxelFrame {
+    CameraState camera;             // this frame's (its unjittered matrices are used)
+    CameraState previous;           // last frame's, for reprojection
+    bool history_valid = false;     // false on the first frame and on camera cuts
+    float pre_exposure = 1.0f;      // the host's exposure scale (radiance -> display)
+    float previous_pre_exposure = 1.0f;
+    std::uint32_t frame_index = 0;  // jitter sequence
+    const shd::SkyConstants* sky = nullptr;  // directional lights, cascades (sky_pass.h)
+    gpu::Image* depth = nullptr;      // host R32 reverse-Z depth
+    gpu::Image* color = nullptr;      // host RGBA16F colour, read and written
+    gpu::Image* cascades = nullptr;   // host R32 cascades of the sky constants' light
+    atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
+};
+
+class FroxelVolume {
+public:
+    // `scene` gives the height fog, the fog volumes, the point lights and the ambient.
+    // Throws brume::Error on a scene it cannot render (too many volumes, invalid ones).
+    FroxelVolume(gpu::Context& context, const Scene& scene, std::uint32_t width,
+                 std::uint32_t height, const FroxelSettings& settings);
+
+    // Replaces the injected fog volumes from the next recorded frame on (a VFX system's
+    // per-frame list). Validated first (nothing changes on error): at most
+    // k_max_fog_volumes, each as validate_fog_volume.
+    void set_fog_volumes(std::span<const MediumVolume> volumes);
+    void set_point_lights(std::span<const shd::GpuPointLight> lights);
+
+    void record(gpu::Recorder& rec, const FroxelFrame& frame);
+
+    const FroxelSettings& settings() const { return settings_; }
+    glm::uvec3 grid() const { return grid_; }
+    const shd::FroxelConstants& constants() const { return constants_; }
+    std::uint32_t fog_volume_count() const { return std::uint32_t(volumes_.size()); }
+
+    // The frame's images (after record): froxel depth (2D, slice coordinate), populate's
+    // media and radiance, and the integrated light (pre-exposed) and transmittance.
+    gpu::Image& froxel_depth() { return froxel_depth_; }
+    gpu::Image& media() { return media_[current_]; }
+    gpu::Image& radiance() { return radiance_[current_]; }
+    gpu::Image& phase() { return phase_; }
+    gpu::Image& integrated_scatter() { return scatter_; }
+    gpu::Image& integrated_transmittance() { return extinction_; }
+
+    // Fills the constants of a frame (what record() uploads); for the CPU references.
+    shd::FroxelConstants make_constants(const FroxelFrame& frame) const;
+
+private:
+    gpu::Context& context_;
+    FroxelSettings settings_;
+    std::uint32_t width_, height_;
+    glm::uvec3 grid_;
+    HeightFogDesc height_fog_;
+    glm::vec3 sky_luminance_, ground_luminance_;
+    std::vector<shd::GpuFogVolume> volumes_;
+    std::vector<shd::GpuPointLight> lights_;
+    shd::FroxelConstants constants_{};
+
+    gpu::Buffer constants_buffer_, sky_buffer_;
+    gpu::Buffer volume_buffer_, light_buffer_;
+    std::array<gpu::Buffer, 2> volume_staging_, light_staging_;  // by frame parity
+    gpu::Image column_depth_, froxel_depth_;
+    std::array<gpu::Image, 2> media_, radiance_;  // ping-pong: current and history
+    gpu::Image phase_, scatter_, extinction_;
+    std::uint32_t current_ = 0;
+    bool history_written_ = false;
+};
+
+}  // namespace brume::froxel

@@ -1,0 +1,79 @@
+// The froxel volume's shared bodies on the CPU, reading the GPU's images (read back) the
+// way its shaders do, for the pass-by-pass tests: the same code on the same inputs.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gpu/context_state.h"
+#include "io/gpu_readback.h"
+#include "shared/froxel.h"
+#include "shared/height_fog.h"
+#include "shared/host_scene.h"
+#include "shared/integration.h"
+#include "shared/phase.h"
+#include "shared/sky_pass.h"
+
+namespace brume::shd {
+
+// A 3D image read back as 4 floats per texel.
+struct Volume4 {
+    glm::uvec3 size{0};
+    std::vector<float> texels;
+    vec4 at(ivec3 p) const {
+        const std::size_t i = ((std::size_t(p.z) * size.y + std::size_t(p.y)) * size.x + std::size_t(p.x)) * 4;
+        return vec4(texels[i], texels[i + 1], texels[i + 2], texels[i + 3]);
+    }
+    // Trilinear between texel centres, clamped at the edges (the samplers' behaviour).
+    vec4 sample(vec3 uvw) const {
+        const vec3 s = vec3(size);
+        const vec3 p = clamp(uvw * s - vec3(0.5f), vec3(0.0f), s - vec3(1.0f));
+        const ivec3 p0 = ivec3(p);
+        const ivec3 p1 = min(p0 + ivec3(1), ivec3(size) - ivec3(1));
+        const vec3 f = p - vec3(p0);
+        auto x0 = [&](int y, int z) { return mix(at(ivec3(p0.x, y, z)), at(ivec3(p1.x, y, z)), f.x); };
+        const vec4 c0 = mix(x0(p0.y, p0.z), x0(p1.y, p0.z), f.y);
+        const vec4 c1 = mix(x0(p0.y, p1.z), x0(p1.y, p1.z), f.y);
+        return mix(c0, c1, f.z);
+    }
+};
+
+inline Volume4 read_volume(gpu::Context& ctx, gpu::Image& image) {
+    Volume4 v;
+    v.size = glm::uvec3(image.desc().width, image.desc().height, image.desc().depth);
+    v.texels = io::decode_texels(image.desc().format, gpu::readback_image(ctx, image),
+                                 std::size_t(v.size.x) * v.size.y * v.size.z);
+    return v;
+}
+
+struct FroxelCpu {
+    FroxelConstants froxel{};
+    SkyConstants sky{};
+    std::vector<GpuFogVolume> volumes;
+    std::vector<GpuPointLight> lights;
+    const std::vector<float>* cascade_texels = nullptr;  // layer-major
+    const Volume4* integrated_scatter = nullptr;
+    const Volume4* integrated_transmittance = nullptr;
+
+    GpuFogVolume br_fog_volume(uint i) const { return volumes[i]; }
+    GpuPointLight br_point_light(uint i) const { return lights[i]; }
+    float br_cascade_texel(ivec3 t) const {
+        const auto res = std::size_t(sky.cascade_params.x);
+        return (*cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
+    }
+    void br_integrated(vec3 uvw, vec3& L, vec3& T) const {
+        L = vec3(integrated_scatter->sample(uvw));
+        T = vec3(integrated_transmittance->sample(uvw));
+    }
+    static bool isnan(float x) { return std::isnan(x); }
+    static bool isinf(float x) { return std::isinf(x); }
+#include "shared/froxel_media_body.h"
+#include "shared/sky_pass_body.h"
+#include "shared/froxel_populate_body.h"
+#include "shared/froxel_in_scatter_body.h"
+#include "shared/froxel_integrate_body.h"
+#include "shared/froxel_apply_body.h"
+};
+
+}  // namespace brume::shd
