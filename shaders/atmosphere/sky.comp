@@ -69,6 +69,15 @@ void main() {
     // Sky: scattered light of all orders, marched along the ray with the exact azimuth
     // (sky steps > 0) or from the azimuth-mean tables.
     uint sky_steps = uint(sky.cascade_params.z);
+    if (t_start > 0.0f) {
+        // The planet's ground may end the ray before the froxel volume does: start there
+        // (the pass then sees the ground, lit, with no air in front: the volume's).
+        float r;
+        float mu;
+        atmosphere_r_mu_of(atm, p, dir, r, mu);
+        if (atmosphere_ray_intersects_ground(atm, r, mu))
+            t_start = min(t_start, atmosphere_distance_to_ground(atm, r, mu));
+    }
     p += dir * t_start;
     vec3 L;
     if (sky_steps > 0u) {

@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Froxel depth, step 1: the farthest scene depth under each froxel column (the talk's
 // "down-sample scene depth buffer, max depth"), as a slice coordinate in [0, 1]; pixels of
-// the sky (device depth 0) and beyond the volume count as its far end.
+// the sky (device depth 0) count at the planet's ground where their ray meets it, else,
+// like everything beyond the volume, at its far end.
 #include "froxel/froxel_common.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -14,19 +15,14 @@ void main() {
     if (column.x >= int(froxel.grid.x) || column.y >= int(froxel.grid.y)) return;
     int tile = int(froxel.grid.w);
     ivec2 size = ivec2(froxel.screen.xy);
-    // Reverse-Z: the farthest pixel has the smallest device depth.
-    float nearest_device = 1.0e30f;
+    float farthest = 0.0f;
     for (int y = 0; y < tile; ++y) {
         for (int x = 0; x < tile; ++x) {
             ivec2 p = column * tile + ivec2(x, y);
             if (p.x >= size.x || p.y >= size.y) continue;
-            nearest_device = min(nearest_device, imageLoad(scene_depth, p).r);
+            farthest = max(farthest, froxel_scene_depth(froxel, vec2(p) + vec2(0.5f), imageLoad(scene_depth, p).r));
         }
     }
-    float z01 = 1.0f;
-    if (nearest_device > 0.0f && nearest_device < 1.0e30f) {
-        float depth = froxel.camera_position.w / nearest_device;  // view-axis depth
-        z01 = clamp(froxel_z01_from_depth(froxel.depth, depth), 0.0f, 1.0f);
-    }
+    float z01 = clamp(froxel_z01_from_depth(froxel.depth, farthest), 0.0f, 1.0f);
     imageStore(column_depth, column, vec4(z01));
 }

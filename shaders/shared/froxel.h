@@ -42,8 +42,11 @@ struct FroxelConstants {
     vec4 height_fog_albedo;      // rgb single-scattering albedo
     vec4 height_fog_phase;       // g0, g1, weight of g1
     uvec4 counts;                // point lights, fog volumes, atmosphere (0/1), frame index
+    vec4 planet;                 // xyz the planet's centre in the scene (m); w its radius, 0 for
+                                 // none: its ground ends the view rays that the host's depth
+                                 // leaves open
 };
-BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 14 * 16 + 32);
+BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 15 * 16 + 32);
 
 // An injected fog volume (the talk's VolumetricFogInjectInstanceData): a homogeneous medium
 // in a box turned about y, or a sphere.
@@ -73,6 +76,38 @@ BR_INLINE vec3 froxel_world_position(FroxelConstants k, vec3 f) {
     vec3 cam = vec3(k.camera_position);
     float depth = froxel_slice_depth(k, f.z / float(k.grid.z));
     return cam + (on_near - cam) * (depth / k.camera_position.w);
+}
+
+// The unit view ray through the screen point `pixel` (pixels) of this frame's camera.
+BR_INLINE vec3 froxel_pixel_ray(FroxelConstants k, vec2 pixel) {
+    vec2 ndc = pixel * vec2(k.screen.z, k.screen.w) * 2.0f - vec2(1.0f);
+    vec4 near_point = k.inv_view_proj * vec4(ndc.x, ndc.y, 1.0f, 1.0f);
+    return normalize(vec3(near_point) / near_point.w - vec3(k.camera_position));
+}
+
+// Distance along the unit ray dir from the camera to the planet's ground, or a huge value
+// where it does not meet it (or there is no planet).
+BR_INLINE float froxel_planet_distance(FroxelConstants k, vec3 dir) {
+    if (!(k.planet.w > 0.0f)) return 3.0e38f;
+    vec3 oc = vec3(k.camera_position) - vec3(k.planet);
+    float b = dot(oc, dir);
+    // c = |oc|^2 - R^2 = (|oc| - R)(|oc| + R), without cancelling the camera's altitude.
+    float len = length(oc);
+    float c = (len - k.planet.w) * (len + k.planet.w);
+    float disc = b * b - c;
+    if (c <= 0.0f) return 3.0e38f;  // at or below the ground: the host's geometry decides
+    if (b >= 0.0f || disc < 0.0f) return 3.0e38f;
+    return c / (-b + sqrt(disc));  // the near root, cancellation-free
+}
+
+// View-axis depth of the scene at a host pixel of reverse-Z device depth: the host's
+// surface; where it has none (0), the planet's ground if the ray meets it; the volume's far
+// end at most.
+BR_INLINE float froxel_scene_depth(FroxelConstants k, vec2 pixel, float device_depth) {
+    if (device_depth > 0.0f) return min(k.camera_position.w / device_depth, k.depth.f);
+    vec3 dir = froxel_pixel_ray(k, pixel);
+    float t = froxel_planet_distance(k, dir);
+    return min(t * dot(dir, vec3(k.camera_forward)), k.depth.f);
 }
 
 // Texture coordinate in the previous frame's grid of the world point p, or a coordinate

@@ -2,13 +2,6 @@
 // includer has `FroxelConstants froxel` and defines
 //   void br_integrated(vec3 uvw, out vec3 L, out vec3 T);   trilinear, clamped to the edge
 
-// View-axis depth of a host pixel of reverse-Z device depth, the sky and everything beyond
-// the volume at its far end.
-float froxel_pixel_depth(float device_depth) {
-    if (!(device_depth > 0.0f)) return froxel.depth.f;
-    return min(froxel.camera_position.w / device_depth, froxel.depth.f);
-}
-
 // Trilinear lookup at slice coordinate z01: texel k holds the value at the far end of
 // slice k, i.e. at z01 = (k + 1) / D; before the first slice's end the value is blended
 // from the camera's (nothing gathered: L = 0, T = 1).
@@ -27,7 +20,8 @@ void froxel_lookup_trilinear(vec2 uv, float z01, BR_OUT(vec3) L, BR_OUT(vec3) T)
 // `device_depth`: cubic B-spline across the froxel columns (Sigg and Hadwiger's four
 // bilinear taps), linear in depth.
 void froxel_lookup(vec2 pixel, float device_depth, BR_OUT(vec3) L, BR_OUT(vec3) T) {
-    float z01 = clamp(froxel_z01_from_depth(froxel.depth, froxel_pixel_depth(device_depth)), 0.0f, 1.0f);
+    float z01 = clamp(froxel_z01_from_depth(froxel.depth, froxel_scene_depth(froxel, pixel, device_depth)),
+                      0.0f, 1.0f);
     vec2 size = vec2(float(froxel.grid.x), float(froxel.grid.y));
     vec2 x = pixel / float(froxel.grid.w) - vec2(0.5f);  // in froxel texels, centres at integers
     vec2 i = floor(x);

@@ -179,6 +179,11 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
                              height_fog_.enabled ? 1.0f : 0.0f);
     k.height_fog_albedo = glm::vec4(height_fog_.albedo, 0.0f);
     k.height_fog_phase = glm::vec4(height_fog_.phase.g0, height_fog_.phase.g1, height_fog_.phase.w, 0.0f);
+    if (frame.atmosphere) {
+        // atmosphere.h's frame: the planet's centre lies R + the scene's altitude below y = 0.
+        const shd::AtmosphereParams& a = frame.atmosphere->params();
+        k.planet = glm::vec4(0.0f, -(a.radii.x + a.scene.x), 0.0f, a.radii.x);
+    }
     k.counts = glm::uvec4(std::uint32_t(lights_.size()), std::uint32_t(volumes_.size()),
                           frame.atmosphere ? 1u : 0u, frame.frame_index);
     return k;

@@ -205,14 +205,24 @@ TEST(CliReference, RefusesBadInput) {
 
 namespace {
 
-// The real-time path renders no media yet: it must say so, naming the key.
+// What the real-time path approximates must be said, naming the key: a volume of coloured
+// extinction is rendered with its mean (the froxel volume's extinction is monochrome).
 TEST(Cli, WarnsAboutWhatTheRealTimePathLeavesOut) {
     const fs::path out = temp_dir("unrendered");
-    const CliRun r = run("render " + std::string(BRUME_TEST_SCENES) + "/ka_slab_sun.json --out " +
-                         out.string() + " --width 8 --height 8");
+    fs::create_directories(out);
+    const fs::path scene = out / "coloured.json";
+    std::ofstream(scene) << R"({"brume_scene": 1, "geometry": {"terrain": null},
+        "media": {"volumes": [{"shape": "sphere", "center": [0, 1, -5], "radius": 1,
+                               "scattering": [0.5, 0.2, 0.1], "absorption": [0, 0, 0]}]}})";
+    const CliRun r = run("render " + scene.string() + " --out " + out.string() + " --width 8 --height 8");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("warning: "), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("/media/volumes"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("/media/volumes/0"), std::string::npos) << r.output;
+    // A grey one renders as it is: no warning.
+    const CliRun grey = run("render " + std::string(BRUME_TEST_SCENES) + "/ka_slab_sun.json --out " +
+                            out.string() + " --width 8 --height 8");
+    EXPECT_EQ(grey.exit_code, 0) << grey.output;
+    EXPECT_EQ(grey.output.find("warning: "), std::string::npos) << grey.output;
     fs::remove_all(out);
 }
 

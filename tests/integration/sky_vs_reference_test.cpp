@@ -49,6 +49,9 @@ protected:
     io::ImageRGBA32F render_gpu(const Scene& scene, HostScene::SkyScattering scattering) {
         HostScene host(ctx(), scene, k_width, k_height);
         host.set_sky_scattering(scattering);
+        // The sky pass alone, holding all the air: at 16 x 9 pixels a froxel column would
+        // span 45 degrees (tests/froxel compares the froxel volume's air).
+        host.set_froxel_fog(false);
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
         return io::read_image_rgba(ctx(), host.color());
     }

@@ -72,6 +72,7 @@ public:
     io::ImageRGBA32F render(const Scene& scene, std::unique_ptr<HostScene>& host) {
         host = std::make_unique<HostScene>(ctx(), scene, scene.output.width, scene.output.height);
         host->set_sky_pass(false);  // the lighting's own output
+        host->set_froxel_fog(false);
         test::submit_and_wait([&](VkCommandBuffer cmd) { host->record_frame(cmd, 0, nullptr); });
         return io::read_image_rgba(ctx(), host->color());
     }

@@ -27,6 +27,7 @@ public:
         f.host = std::make_unique<HostScene>(ctx(), scene, w, h);
         f.host->set_sky_pass(sky_pass);
         f.host->set_sky_scattering(scattering);
+        f.host->set_froxel_fog(false);  // the sky pass alone: it then holds all the air
         test::submit_and_wait([&](VkCommandBuffer cmd) { f.host->record_frame(cmd, 0, nullptr); });
         f.color = io::read_image_rgba(ctx(), f.host->color());
         f.depth = io::read_image_rgba(ctx(), f.host->depth());
