@@ -20,8 +20,15 @@ void froxel_lookup_trilinear(vec2 uv, float z01, BR_OUT(vec3) L, BR_OUT(vec3) T)
 // `device_depth`: cubic B-spline across the froxel columns (Sigg and Hadwiger's four
 // bilinear taps), linear in depth.
 void froxel_lookup(vec2 pixel, float device_depth, BR_OUT(vec3) L, BR_OUT(vec3) T) {
-    float z01 = clamp(froxel_z01_from_depth(froxel.depth, froxel_scene_depth(froxel, pixel, device_depth)),
-                      0.0f, 1.0f);
+    // Within a slice, blend its two ends linearly in depth, not in the slice coordinate
+    // (the optical depth grows linearly with depth there; the slice coordinate is
+    // logarithmic in it).
+    float depth = froxel_scene_depth(froxel, pixel, device_depth);
+    float D = float(froxel.grid.z);
+    float slice = min(floor(clamp(froxel_z01_from_depth(froxel.depth, depth), 0.0f, 1.0f) * D), D - 1.0f);
+    float d0 = froxel_slice_depth(froxel, slice / D);
+    float d1 = froxel_slice_depth(froxel, (slice + 1.0f) / D);
+    float z01 = (slice + clamp((depth - d0) / max(d1 - d0, 1e-6f), 0.0f, 1.0f)) / D;
     vec2 size = vec2(float(froxel.grid.x), float(froxel.grid.y));
     vec2 x = pixel / float(froxel.grid.w) - vec2(0.5f);  // in froxel texels, centres at integers
     vec2 i = floor(x);
