@@ -16,6 +16,7 @@
 
 #include "shared/common.h"
 #include "shared/froxel_depth.h"
+#include "shared/height_fog.h"
 
 BR_NAMESPACE_BEGIN
 
@@ -34,7 +35,9 @@ struct FroxelConstants {
     vec4 jitter;                 // xyz sample offset within the froxel (froxels, in [-0.5, 0.5));
                                  // w history weight (0: no history)
     vec4 exposure;               // x pre-exposure; y previous frame's (history rescale);
-                                 // z sky ambient on/off with an atmosphere (1/0)
+                                 // z sky ambient on/off with an atmosphere (1/0);
+                                 // w what changed since the last frame: 1 point lights,
+                                 // 2 fog volumes (bits; their histories are dropped)
     vec4 sky_luminance;          // rgb constant ambient of the upper hemisphere (cd/m^2)
     vec4 ground_luminance;       // rgb constant ambient of the lower hemisphere (cd/m^2)
     vec4 height_fog;             // x extinction at base (1/m), y falloff (1/m), z base height (m),
@@ -108,6 +111,16 @@ BR_INLINE float froxel_scene_depth(FroxelConstants k, vec2 pixel, float device_d
     vec3 dir = froxel_pixel_ray(k, pixel);
     float t = froxel_planet_distance(k, dir);
     return min(t * dot(dir, vec3(k.camera_forward)), k.depth.f);
+}
+
+// Transmittance of the height fog (extinction a at h0, falloff b: FroxelConstants'
+// height_fog) from p along the unit direction dir over dist metres (lights are at most
+// 100 km away: directional ones are taken there): the closed form, so that fog shadows
+// its own light exactly wherever the light crosses only the height fog. 1 without fog.
+BR_INLINE float froxel_height_fog_transmittance(FroxelConstants k, vec3 p, vec3 dir, float dist) {
+    if (!(k.height_fog.w > 0.5f)) return 1.0f;
+    return exp(-height_fog_optical_depth(p, dir, min(dist, 1.0e5f), k.height_fog.x, k.height_fog.y,
+                                         k.height_fog.z));
 }
 
 // Texture coordinate in the previous frame's grid of the world point p, or a coordinate

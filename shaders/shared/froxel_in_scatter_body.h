@@ -34,13 +34,18 @@ void froxel_in_scatter(ivec3 f, vec4 media, vec4 radiance, vec3 phase, BR_OUT(ve
     bool moon_key = sky.cascade_light.w > 0.5f;
     bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
     vec3 S = vec3(radiance) * (sigma_t / froxel.exposure.x);
+    // The directional lights reach p through the height fog (closed form) and past the
+    // cascades; the fog volumes' shadows are the volumetric shadow volume's to give.
     vec3 l = vec3(sky.sun_direction);
+    float sun_fog = froxel_height_fog_transmittance(froxel, p, l, 1.0e5f);
     S += sigma_s * froxel_light_illuminance(p, l, vec3(sky.sun_illuminance)) *
-         (dual_hg_phase(dot(view_dir, l), phase.x, phase.y, phase.z) * (moon_key ? 1.0f : visibility));
+         (dual_hg_phase(dot(view_dir, l), phase.x, phase.y, phase.z) * (moon_key ? 1.0f : visibility) * sun_fog);
     vec3 m = vec3(sky.moon_direction);
+    float moon_fog = froxel_height_fog_transmittance(froxel, p, m, 1.0e5f);
     if (moon)
         S += sigma_s * froxel_light_illuminance(p, m, vec3(sky.moon_illuminance)) *
-             (dual_hg_phase(dot(view_dir, m), phase.x, phase.y, phase.z) * (moon_key ? visibility : 1.0f));
+             (dual_hg_phase(dot(view_dir, m), phase.x, phase.y, phase.z) * (moon_key ? visibility : 1.0f) *
+              moon_fog);
     vec3 sigma_t_rgb = vec3(sigma_t);
 #ifdef BR_FROXEL_ATMOSPHERE
     // Aerial perspective: the air's own scattering and extinction, the same maths and
@@ -48,11 +53,11 @@ void froxel_in_scatter(ivec3 f, vec4 media, vec4 radiance, vec3 phase, BR_OUT(ve
     AtmosphereParams atm = br_atmosphere();
     vec3 air_extinction;
     S += atmosphere_in_scatter_at(atm, p, view_dir, l, vec3(sky.sun_illuminance),
-                                  moon_key ? 1.0f : visibility, air_extinction);
+                                  (moon_key ? 1.0f : visibility) * sun_fog, air_extinction);
     if (moon) {
         vec3 unused;
         S += atmosphere_in_scatter_at(atm, p, view_dir, m, vec3(sky.moon_illuminance),
-                                      moon_key ? visibility : 1.0f, unused);
+                                      (moon_key ? visibility : 1.0f) * moon_fog, unused);
     }
     sigma_t_rgb += air_extinction;
     // The media's ambient from the sky: the sky irradiance table (all orders) as a uniform

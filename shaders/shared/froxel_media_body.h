@@ -73,10 +73,37 @@ float froxel_height_fog_mean(vec3 a, vec3 b) {
                                     froxel.height_fog.z) / len;
 }
 
+// Mean of 1 / |x - c|^2 over the segment x in [a, b]: with h the distance from c to the
+// segment's line and s0, s1 the segment's ends along it from the foot of that
+// perpendicular, (atan(s1 / h) - atan(s0 / h)) / (h (s1 - s0)). A point light's falloff
+// over a froxel's depth (metres long far out) is its steepest feature: a point sample
+// there misses most of the light of a froxel that passes close to it. h is at least
+// `min_h`, half the froxel's half-width: the segment stands for the froxel's whole cross
+// section, over which the mean of the line integral's 1 / h is 2 / half-width, what
+// h = half-width / 2 gives (without the floor, the jittered rays that pass within
+// millimetres of a light would dominate the history).
+float froxel_inverse_square_mean(vec3 a, vec3 b, vec3 c, float min_h) {
+    vec3 d = b - a;
+    float len = length(d);
+    if (!(len > 1e-4f)) {
+        vec3 q = a - c;
+        return 1.0f / max(dot(q, q), 1e-8f);
+    }
+    vec3 u = d / len;
+    float s0 = dot(a - c, u);
+    float s1 = s0 + len;
+    vec3 foot = a - u * s0;
+    float h = max(length(foot - c), max(min_h, 1e-3f));
+    return (atan(s1 / h) - atan(s0 / h)) / (h * len);
+}
+
 // In-scattered light per metre at p from everything but the directional lights: the
-// constant sky and ground ambient (their share by the phase), the point lights
-// (unshadowed: the library sees no shadow maps of them), and emission.
-vec3 froxel_other_in_scatter(vec3 p, vec3 view_dir, FroxelMedia m) {
+// constant sky and ground ambient (their share by the phase), the point lights (their
+// inverse-square falloff averaged over the froxel's depth segment [seg_a, seg_b] through
+// p, the phase and range window at p; dimmed by the height fog between them and p,
+// exactly; not shadowed by geometry: the library sees no shadow maps of them), and
+// emission.
+vec3 froxel_other_in_scatter(vec3 p, vec3 seg_a, vec3 seg_b, float half_width, vec3 view_dir, FroxelMedia m) {
     float up = froxel_upper_share(m.phase, view_dir.y);
     vec3 S = m.scattering * (vec3(froxel.sky_luminance) * up + vec3(froxel.ground_luminance) * (1.0f - up));
     for (uint i = 0u; i < froxel.counts.x; ++i) {
@@ -87,8 +114,11 @@ vec3 froxel_other_in_scatter(vec3 p, vec3 view_dir, FroxelMedia m) {
         float x = dist / light.position_range.w;
         float x2 = x * x;
         float window = clamp(1.0f - x2 * x2, 0.0f, 1.0f);
-        float phase = dual_hg_phase(dot(view_dir, to_light / dist), m.phase.x, m.phase.y, m.phase.z);
-        S += m.scattering * vec3(light.intensity) * (phase * window * window / (dist * dist));
+        vec3 l = to_light / dist;
+        float phase = dual_hg_phase(dot(view_dir, l), m.phase.x, m.phase.y, m.phase.z);
+        float fog = froxel_height_fog_transmittance(froxel, p, l, dist);
+        float falloff = froxel_inverse_square_mean(seg_a, seg_b, vec3(light.position_range), 0.5f * half_width);
+        S += m.scattering * vec3(light.intensity) * (phase * window * window * fog * falloff);
     }
     return S + m.emission;
 }

@@ -12,10 +12,11 @@ void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(
     vec3 view_dir = normalize(p - vec3(froxel.camera_position));
     // The height fog over the froxel's whole depth segment along the jittered ray.
     vec2 xy = vec2(float(f.x) + 0.5f + j.x, float(f.y) + 0.5f + j.y);
-    float fog = froxel_height_fog_mean(froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z))),
-                                       froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z) + 1.0f)));
-    FroxelMedia m = froxel_media_at(p, fog);
-    vec3 S = froxel_other_in_scatter(p, view_dir, m);
+    vec3 seg_a = froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z)));
+    vec3 seg_b = froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z) + 1.0f));
+    FroxelMedia m = froxel_media_at(p, froxel_height_fog_mean(seg_a, seg_b));
+    float half_width = 0.5f * length(froxel_world_position(froxel, vec3(f) + vec3(1.5f, 0.5f, 0.5f) + j) - p);
+    vec3 S = froxel_other_in_scatter(p, seg_a, seg_b, half_width, view_dir, m);
     vec3 over_t = m.extinction > 0.0f ? S / m.extinction : vec3(0.0f);
     media = froxel_sanitize(vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE);
     radiance = froxel_sanitize(vec4(over_t * froxel.exposure.x, sky_cascade_visibility(p)));
@@ -23,9 +24,9 @@ void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(
 }
 
 // Blends the reprojected history (h_*) into this frame's values with the history weight
-// froxel.jitter.w. The radiance is rejected where it changed by more than half (a point
-// light that moved, switched or dimmed: no trail), the media are not (their jittered
-// edges would flicker); a non-finite history is never used.
+// froxel.jitter.w. The radiance's history is dropped on frames where a point light moved,
+// switched or dimmed (froxel.exposure.w bit 0: no trail), the media's where the fog
+// volumes changed (bit 1); a non-finite history is never used.
 void froxel_blend_history(vec4 h_media, vec4 h_radiance, BR_INOUT(vec4) media, BR_INOUT(vec4) radiance) {
     float w = froxel.jitter.w;
     bool finite_history = true;
@@ -36,12 +37,20 @@ void froxel_blend_history(vec4 h_media, vec4 h_radiance, BR_INOUT(vec4) media, B
     // Pre-exposure may change between frames: bring the history to this frame's.
     vec3 h_light = vec3(h_radiance) * (froxel.exposure.x / max(froxel.exposure.y, 1e-30f));
     vec3 c_light = vec3(radiance);
-    bool keep_light = true;
-    for (int c = 0; c < 3; ++c)
-        keep_light = keep_light && abs(h_light[c] - c_light[c]) <= 0.5f * max(h_light[c], c_light[c]) + 1e-6f;
-    media = mix(media, h_media, w);
+    uint changed = uint(froxel.exposure.w);
+    bool keep_light = (changed & 1u) == 0u;
+    bool keep_media = (changed & 2u) == 0u;
+    // The radiance is in-scatter over extinction: blend it weighted by each side's
+    // extinction, so that blended extinction times blended radiance is the blend of the
+    // in-scatter itself (a froxel that the jitter finds half inside a volume must not
+    // count its light at half weight twice).
+    float wh = keep_media ? w * h_media.w : 0.0f;
+    float wc = keep_media ? (1.0f - w) * media.w : 1.0f;
+    vec3 light = c_light;
+    if (keep_light) light = wh + wc > 0.0f ? (h_light * wh + c_light * wc) / (wh + wc) : mix(c_light, h_light, w);
+    if (keep_media) media = mix(media, h_media, w);
     float visibility = mix(radiance.w, h_radiance.w, w);
-    radiance = vec4(keep_light ? mix(c_light, h_light, w) : c_light, visibility);
+    radiance = vec4(light, visibility);
     media = froxel_sanitize(media);
     radiance = froxel_sanitize(radiance);
 }

@@ -146,6 +146,10 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
         validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
         gpu.push_back(make_gpu_fog_volume(volumes[i]));
     }
+    // Only a real change drops the media history (a VFX system may resubmit the same list).
+    if (gpu.size() != volumes_.size() ||
+        (!gpu.empty() && std::memcmp(gpu.data(), volumes_.data(), gpu.size() * sizeof(gpu[0])) != 0))
+        changed_ |= k_volumes_changed;
     volumes_ = std::move(gpu);
 }
 
@@ -153,6 +157,9 @@ void FroxelVolume::set_point_lights(std::span<const shd::GpuPointLight> lights) 
     if (lights.size() > SceneLimits::max_point_lights)
         throw Error(fmt::format("froxel volume: {} point lights, at most {}", lights.size(),
                                 SceneLimits::max_point_lights));
+    if (lights.size() != lights_.size() ||
+        (!lights.empty() && std::memcmp(lights.data(), lights_.data(), lights.size() * sizeof(lights[0])) != 0))
+        changed_ |= k_lights_changed;
     lights_.assign(lights.begin(), lights.end());
 }
 
@@ -172,7 +179,8 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
     const std::uint32_t i = frame.frame_index % 32u + 1u;
     const float w = settings_.history_weight;
     k.jitter = glm::vec4(halton(i, 2) - 0.5f, halton(i, 3) - 0.5f, halton(i, 5) - 0.5f, w);
-    k.exposure = glm::vec4(frame.pre_exposure, frame.previous_pre_exposure, frame.atmosphere ? 1.0f : 0.0f, 0.0f);
+    k.exposure = glm::vec4(frame.pre_exposure, frame.previous_pre_exposure, frame.atmosphere ? 1.0f : 0.0f,
+                           float(changed_));
     k.sky_luminance = glm::vec4(sky_luminance_, 0.0f);
     k.ground_luminance = glm::vec4(ground_luminance_, 0.0f);
     k.height_fog = glm::vec4(height_fog_.density_per_m, height_fog_.falloff_per_m, height_fog_.base_height_m,
@@ -230,6 +238,7 @@ void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
     record_integrate_pass(rec, r);
     record_apply_pass(rec, r, *frame.depth, *frame.color, width_, height_);
     history_written_ = true;
+    changed_ = 0;
 }
 
 }  // namespace brume::froxel

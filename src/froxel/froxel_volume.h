@@ -115,6 +115,9 @@ private:
     gpu::Image phase_, scatter_, extinction_;
     std::uint32_t current_ = 0;
     bool history_written_ = false;
+    // What changed since the last recorded frame (FroxelConstants::exposure.w).
+    static constexpr std::uint32_t k_lights_changed = 1, k_volumes_changed = 2;
+    std::uint32_t changed_ = 0;
 };
 
 }  // namespace brume::froxel
