@@ -72,6 +72,9 @@ public:
     // the sky pass: the media and the air up to 10 km in front of every pixel. Off: the
     // sky pass covers the air alone (per-pixel aerial perspective), the fog is not drawn.
     void set_froxel_fog(bool enabled);
+    // steps > 0: instead of the froxel passes, the same media ray marched per pixel in that
+    // many steps (the benchmarks' yardstick: much slower); 0: the froxel volume.
+    void set_fog_brute_force(std::uint32_t steps);
     // The next frame uses no history (a camera cut the host knows of).
     void reset_history();
     // Replaces the injected fog volumes from the next frame on (a VFX system's per-frame

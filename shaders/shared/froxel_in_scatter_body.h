@@ -19,15 +19,14 @@ vec3 froxel_light_illuminance(vec3 p, vec3 l, vec3 e) {
 #endif
 }
 
-// Froxel f from the populate pass's media, radiance and phase: in_scatter = (all in-scatter
+// At p seen along view_dir, from the populate pass's media, radiance and phase there
+// (froxel_in_scatter: at froxel f's centre): in_scatter = (all in-scatter
 // per metre) / (RGB extinction), pre-exposed; extinction = RGB extinction (media plus, with
 // an atmosphere, its Rayleigh, Mie and ozone) x BR_FROXEL_MEDIA_SCALE. At the froxel's
 // centre: the directional lights' phase depends on the view angle, and nothing of this
 // pass is accumulated over frames (it would smear as the camera turns).
-void froxel_in_scatter(ivec3 f, vec4 media, vec4 radiance, vec3 phase, BR_OUT(vec4) in_scatter,
-                       BR_OUT(vec4) extinction) {
-    vec3 p = froxel_world_position(froxel, vec3(f) + vec3(0.5f));
-    vec3 view_dir = normalize(p - vec3(froxel.camera_position));
+void froxel_in_scatter_at(vec3 p, vec3 view_dir, vec4 media, vec4 radiance, vec3 phase,
+                          BR_OUT(vec4) in_scatter, BR_OUT(vec4) extinction) {
     vec3 sigma_s = vec3(media) * (1.0f / BR_FROXEL_MEDIA_SCALE);
     float sigma_t = media.w * (1.0f / BR_FROXEL_MEDIA_SCALE);
     float visibility = radiance.w;
@@ -78,4 +77,11 @@ void froxel_in_scatter(ivec3 f, vec4 media, vec4 radiance, vec3 phase, BR_OUT(ve
     for (int c = 0; c < 3; ++c) over_t[c] = sigma_t_rgb[c] > 0.0f ? S[c] / sigma_t_rgb[c] : 0.0f;
     in_scatter = froxel_sanitize(vec4(over_t * froxel.exposure.x, 0.0f));
     extinction = froxel_sanitize(vec4(sigma_t_rgb * BR_FROXEL_MEDIA_SCALE, 0.0f));
+}
+
+void froxel_in_scatter(ivec3 f, vec4 media, vec4 radiance, vec3 phase, BR_OUT(vec4) in_scatter,
+                       BR_OUT(vec4) extinction) {
+    vec3 p = froxel_world_position(froxel, vec3(f) + vec3(0.5f));
+    froxel_in_scatter_at(p, normalize(p - vec3(froxel.camera_position)), media, radiance, phase, in_scatter,
+                         extinction);
 }

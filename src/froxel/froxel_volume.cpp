@@ -197,7 +197,7 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
     return k;
 }
 
-void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
+void FroxelVolume::check_frame(const FroxelFrame& frame) const {
     if (!frame.sky || !frame.depth || !frame.color || !frame.cascades)
         throw Error("froxel volume: a frame needs the sky constants, depth, colour and cascades");
     if (frame.depth->desc().width != width_ || frame.depth->desc().height != height_ ||
@@ -207,6 +207,9 @@ void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
                                 frame.color->desc().height));
     if (!(frame.pre_exposure > 0.0f) || !std::isfinite(frame.pre_exposure))
         throw Error("froxel volume: the pre-exposure must be positive and finite");
+}
+
+void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     FroxelFrame f = frame;
     f.history_valid = frame.history_valid && history_written_;
     if (!(f.previous_pre_exposure > 0.0f) || !std::isfinite(f.previous_pre_exposure))
@@ -226,6 +229,29 @@ void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
         std::memcpy(light_staging_[parity].mapped(), lights_.data(), bytes);
         rec.copy_buffer(light_staging_[parity], light_buffer_, bytes);
     }
+}
+
+void FroxelVolume::record_brute_force(gpu::Recorder& rec, const FroxelFrame& frame, std::uint32_t steps) {
+    check_frame(frame);
+    if (steps == 0 || steps > 65536) throw Error("froxel brute-force march: steps must be in [1, 65536]");
+    upload_frame(rec, frame);
+    gpu::ScopedPass pass(rec, "froxel brute-force march");
+    auto& p = rec.context().pipeline("froxel/brute_force_march");
+    const std::uint32_t push = steps;
+    rec.dispatch(p,
+                 {{0, nullptr, &constants_buffer_},
+                  {1, nullptr, &volume_buffer_},
+                  {2, nullptr, &light_buffer_},
+                  {3, nullptr, &sky_buffer_},
+                  {4, frame.cascades},
+                  {5, frame.depth},
+                  {6, frame.color}},
+                 &push, sizeof(push), p.groups_for({width_, height_, 1}));
+}
+
+void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
+    check_frame(frame);
+    upload_frame(rec, frame);
     const std::uint32_t history = current_;
     current_ ^= 1u;
     FroxelPassResources r{constants_buffer_, sky_buffer_,   volume_buffer_,     light_buffer_,

@@ -78,6 +78,10 @@ public:
     void set_point_lights(std::span<const shd::GpuPointLight> lights);
 
     void record(gpu::Recorder& rec, const FroxelFrame& frame);
+    // Instead of the froxel passes: the same media ray marched per pixel in `steps` steps
+    // (froxel/brute_force_march.comp), the benchmarks' yardstick. No history is read or
+    // written.
+    void record_brute_force(gpu::Recorder& rec, const FroxelFrame& frame, std::uint32_t steps);
 
     const FroxelSettings& settings() const { return settings_; }
     glm::uvec3 grid() const { return grid_; }
@@ -97,6 +101,9 @@ public:
     shd::FroxelConstants make_constants(const FroxelFrame& frame) const;
 
 private:
+    void check_frame(const FroxelFrame& frame) const;
+    void upload_frame(gpu::Recorder& rec, const FroxelFrame& frame);
+
     gpu::Context& context_;
     FroxelSettings settings_;
     std::uint32_t width_, height_;

@@ -152,7 +152,8 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
         f.color = &color;
         f.cascades = &s.cascades;
         f.atmosphere = s.atmosphere_luts.get();
-        s.froxels->record(rec, f);
+        if (s.fog_brute_force_steps > 0) s.froxels->record_brute_force(rec, f, s.fog_brute_force_steps);
+        else s.froxels->record(rec, f);
         s.froxel_history_reset = false;
     }
     for (gpu::Image* target : {targets.depth, targets.color})
@@ -166,6 +167,10 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
 void HostScene::set_sky_pass(bool enabled) { state_->sky_pass_enabled = enabled; }
 void HostScene::set_froxel_fog(bool enabled) { state_->froxels_enabled = enabled; }
 void HostScene::reset_history() { state_->froxel_history_reset = true; }
+void HostScene::set_fog_brute_force(std::uint32_t steps) {
+    if (steps > 65536) throw Error("HostScene::set_fog_brute_force: at most 65536 steps");
+    state_->fog_brute_force_steps = steps;
+}
 void HostScene::set_fog_volumes(std::span<const MediumVolume> volumes) {
     if (!state_->froxels)
         throw Error("HostScene::set_fog_volumes: the scene has no froxel volume (give it fog, a "

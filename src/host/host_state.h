@@ -66,6 +66,7 @@ struct HostSceneState {
     std::unique_ptr<froxel::FroxelVolume> froxels;
     bool froxels_enabled = true;
     bool froxel_history_reset = false;
+    std::uint32_t fog_brute_force_steps = 0;
 
     CameraState camera, previous_camera;
     bool has_previous = false;

@@ -148,6 +148,7 @@ Scene sunlit_valley() {
 }
 
 class FroxelVsReference : public test::GpuTest, public ::testing::WithParamInterface<FogCase> {};
+class FroxelVsReferenceBruteForce : public test::GpuTest {};
 
 TEST_P(FroxelVsReference, MatchesTheSingleScatteringReference) {
     const FogCase& k = GetParam();
@@ -212,6 +213,28 @@ INSTANTIATE_TEST_SUITE_P(
                       FogCase{"camera_inside_volume", camera_inside_volume, 36.0, 0.035, 0.25, 0.95, 1.06},
                       FogCase{"sunlit_valley", sunlit_valley, 31.0, 0.08, 0.27, 0.88, 1.05}),
     [](const ::testing::TestParamInfo<FogCase>& param) { return std::string(param.param.name); });
+
+// The brute-force per-pixel march (the benchmarks' yardstick) on the same scene as the
+// camera-inside case: no grid, no filter, 256 steps; it must be at least as close to the
+// reference as the froxel volume (measured PSNR 43.8 dB, mean 0.9%, against the froxels'
+// 38.9 dB, 2.3%): 38 dB and 2.5% allowed, the froxels' own bounds.
+TEST_F(FroxelVsReferenceBruteForce, TheBruteForceMarchMatchesTheReference) {
+    const Scene scene = camera_inside_volume();
+    HostScene host(ctx(), scene, scene.output.width, scene.output.height);
+    host.set_fog_brute_force(256);
+    test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
+    const io::ImageRGBA32F gpu = io::read_image_rgba(ctx(), host.color());
+    reference::Options o;
+    o.spp = 64;
+    const reference::Result ref = reference::render(scene, o);
+    compare::CompareOptions co;
+    co.reference_stderr = &ref.standard_error;
+    const compare::CompareResult c = compare::compare_images(gpu, ref.radiance, co);
+    const std::string summary = compare::format_compare_summary(c);
+    std::printf("brute-force march:\n%s", summary.c_str());
+    EXPECT_GT(c.psnr_db, 38.0) << summary;
+    EXPECT_LT(c.mean_rel_error, 0.025) << summary;
+}
 
 }  // namespace
 }  // namespace brume

@@ -1,0 +1,60 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The froxel volume's yardstick: the same media and lights ray marched per pixel at full
+// resolution, `steps` steps over the same depth distribution up to the pixel's depth, no
+// grid, no history, composited over the host's colour like the apply pass. For benchmarks
+// (what the froxels save, and what they cost in accuracy).
+#include "froxel/froxel_common.glsl"
+#include "shared/host_scene.h"
+#include "shared/integration.h"
+#include "shared/phase.h"
+#include "shared/sky_pass.h"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(std430, set = 0, binding = 1) readonly buffer Volumes { GpuFogVolume volumes[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Lights { GpuPointLight lights[]; };
+layout(std140, set = 0, binding = 3) uniform Sky { SkyConstants sky; };
+layout(r32f, set = 0, binding = 4) readonly uniform image2DArray cascades;
+layout(r32f, set = 0, binding = 5) readonly uniform image2D scene_depth;  // reverse-Z
+layout(rgba16f, set = 0, binding = 6) uniform image2D color;
+layout(push_constant) uniform Push { uint steps; } push;
+
+GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
+GpuPointLight br_point_light(uint i) { return lights[i]; }
+float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
+#include "shared/froxel_media_body.h"
+#include "shared/sky_pass_body.h"
+#include "shared/froxel_in_scatter_body.h"
+
+void main() {
+    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+    if (pixel.x >= int(froxel.screen.x) || pixel.y >= int(froxel.screen.y)) return;
+    vec2 centre = vec2(pixel) + vec2(0.5f);
+    vec3 dir = froxel_pixel_ray(froxel, centre);
+    vec3 cam = vec3(froxel.camera_position);
+    float metres_per_depth = 1.0f / dot(dir, vec3(froxel.camera_forward));
+    float z_end = clamp(froxel_z01_from_depth(froxel.depth,
+                                              froxel_scene_depth(froxel, centre, imageLoad(scene_depth, pixel).r)),
+                        0.0f, 1.0f);
+    vec3 L = vec3(0.0f);
+    vec3 T = vec3(1.0f);
+    for (uint i = 0u; i < push.steps; ++i) {
+        float d0 = froxel_slice_depth(froxel, z_end * float(i) / float(push.steps));
+        float d1 = froxel_slice_depth(froxel, z_end * float(i + 1u) / float(push.steps));
+        vec3 a = cam + dir * (d0 * metres_per_depth);
+        vec3 b = cam + dir * (d1 * metres_per_depth);
+        vec3 p = 0.5f * (a + b);
+        FroxelMedia m = froxel_media_at(p, froxel_height_fog_mean(a, b));
+        if (!(m.extinction > 0.0f)) continue;
+        vec3 other = froxel_other_in_scatter(p, a, b, 0.0f, dir, m);
+        vec4 media = vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE;
+        vec4 radiance = vec4(other / m.extinction * froxel.exposure.x, sky_cascade_visibility(p));
+        vec4 in_scatter;
+        vec4 extinction;
+        froxel_in_scatter_at(p, dir, media, radiance, m.phase, in_scatter, extinction);
+        integrate_step_froxel(vec3(in_scatter), vec3(extinction) * (1.0f / BR_FROXEL_MEDIA_SCALE),
+                              (d1 - d0) * metres_per_depth, L, T);
+    }
+    vec3 c = imageLoad(color, pixel).rgb;
+    imageStore(color, pixel, vec4(min(c * T + L / froxel.exposure.x, vec3(65504.0f)), 1.0f));
+}
