@@ -21,6 +21,9 @@
 #include <thread>
 
 #include "app/render_job.h"
+#include "compare/image_compare.h"
+#include "froxel/froxel_volume.h"
+#include "io/gpu_readback.h"
 #include "atmosphere/atmosphere_luts.h"
 #include "gpu/recorder.h"
 #include "reference/reference_renderer.h"
@@ -175,6 +178,141 @@ void run_sky_benchmarks(std::uint32_t w, std::uint32_t h, std::uint32_t frames) 
     std::cout << brume::format_memory_table(ctx.memory_report());  // the host's and the tables'
 }
 
+// A foggy scene for the froxel benchmarks: flat ground and a few blocks (cheap host
+// passes), height fog, a sun casting cascades, two lamps, `volumes` small fog volumes
+// scattered in front of the camera (deterministic positions).
+brume::Scene fog_bench_scene(std::uint32_t volumes, brume::Quality quality) {
+    brume::Scene s;
+    s.source = "<fog bench>";
+    s.camera.position = {0.0f, 3.0f, 20.0f};
+    s.camera.target = {0.0f, 2.0f, -20.0f};
+    s.camera.fov_y_deg = 60.0f;
+    s.camera.exposure_ev100 = 12.0f;
+    s.sun.direction = glm::normalize(glm::vec3(-0.6f, 0.4f, -0.4f));
+    s.sun.illuminance_lux = 60000.0f;
+    s.geometry.terrain.enabled = false;
+    brume::SdfPrimitive ground;
+    ground.center = {0.0f, -1.0f, 0.0f};
+    ground.half_extents = {500.0f, 1.0f, 500.0f};
+    ground.radius_m = 0.0f;
+    s.geometry.primitives = {ground};
+    for (int i = 0; i < 4; ++i) {
+        brume::SdfPrimitive block;
+        block.center = {-12.0f + 8.0f * float(i), 3.0f, -10.0f - 6.0f * float(i)};
+        block.half_extents = {2.0f, 3.0f, 2.0f};
+        block.radius_m = 0.2f;
+        s.geometry.primitives.push_back(block);
+    }
+    s.media.height_fog.enabled = true;
+    s.media.height_fog.density_per_m = 0.02f;
+    s.media.height_fog.falloff_per_m = 0.1f;
+    s.media.height_fog.albedo = glm::vec3(0.9f);
+    s.media.height_fog.phase = {0.6f, -0.2f, 0.2f};
+    std::uint32_t seed = 12345u;
+    auto next = [&] {
+        seed = seed * 1664525u + 1013904223u;
+        return float(seed >> 8) / 16777216.0f;
+    };
+    for (std::uint32_t i = 0; i < volumes; ++i) {
+        brume::MediumVolume v;
+        v.shape = i % 2 ? brume::VolumeShape::sphere : brume::VolumeShape::box;
+        v.center = {-30.0f + 60.0f * next(), 0.5f + 6.0f * next(), 10.0f - 60.0f * next()};
+        v.half_extents = glm::vec3(0.5f + next());
+        v.radius_m = 0.5f + next();
+        v.sigma_s = glm::vec3(0.2f);
+        v.sigma_a = glm::vec3(0.05f);
+        s.media.volumes.push_back(v);
+    }
+    for (int i = 0; i < 2; ++i) {
+        brume::PointLight lamp;
+        lamp.position = {-5.0f + 10.0f * float(i), 2.0f, -5.0f};
+        lamp.intensity_cd = 2000.0f;
+        lamp.range_m = 15.0f;
+        lamp.shadows = false;
+        s.lights.push_back(lamp);
+    }
+    s.quality = quality;
+    return s;
+}
+
+// Medians of the froxel passes over `frames` frames after a warm-up frame.
+std::vector<brume::gpu::PassStats> froxel_pass_times(const brume::Scene& scene, std::uint32_t w, std::uint32_t h,
+                                                     std::uint32_t frames, std::uint32_t brute_force_steps,
+                                                     brume::io::ImageRGBA32F* image = nullptr) {
+    auto& ctx = context();
+    brume::HostScene host(ctx, scene, w, h);
+    host.set_fog_brute_force(brute_force_steps);
+    brume::gpu::GpuTimer timer(ctx);
+    std::vector<std::vector<brume::gpu::PassTime>> times;
+    for (std::uint32_t i = 0; i <= frames; ++i) {
+        timer.reset();
+        ctx.state().immediate([&](VkCommandBuffer cmd) { host.record_frame(cmd, i, &timer); });
+        if (i > 0) {
+            std::vector<brume::gpu::PassTime> froxel;
+            for (const auto& t : timer.results())
+                if (t.name.rfind("froxel", 0) == 0) froxel.push_back(t);
+            times.push_back(froxel);
+        }
+    }
+    if (image) *image = brume::io::read_image_rgba(ctx, host.color());
+    return brume::gpu::summarize(times);
+}
+
+double total_ms(const std::vector<brume::gpu::PassStats>& stats) {
+    double t = 0.0;
+    for (const auto& s : stats) t += s.median_ms;
+    return t;
+}
+
+void run_froxel_benchmarks(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sizes, std::uint32_t frames,
+                           bool reference) {
+    const char* names[] = {"low", "medium", "high", "ultra"};
+    for (const auto& [w, h] : sizes)
+        for (int q = 0; q < 4; ++q) {
+            const auto quality = static_cast<brume::Quality>(q);
+            const auto settings = brume::froxel::froxel_settings(quality);
+            const std::uint32_t gx = (w + settings.tile_px - 1) / settings.tile_px;
+            const std::uint32_t gy = (h + settings.tile_px - 1) / settings.tile_px;
+            std::cout << fmt::format("\n== froxel fog {}x{}, quality {} ({}x{}x{} froxels, 16 volumes, 2 lamps) ==\n",
+                                     w, h, names[q], gx, gy, settings.slices);
+            std::cout << brume::gpu::format_timing_table(froxel_pass_times(fog_bench_scene(16, quality), w, h, frames, 0));
+        }
+    const auto [w, h] = sizes.front();
+    std::cout << fmt::format("\n== froxel fog {}x{} high: scaling with injected volumes (no culling yet) ==\n", w, h);
+    for (std::uint32_t n : {1u, 100u, 1000u}) {
+        const auto stats = froxel_pass_times(fog_bench_scene(n, brume::Quality::high), w, h, frames, 0);
+        double populate = 0.0;
+        for (const auto& st : stats)
+            if (st.name == "froxel populate") populate = st.median_ms;
+        std::cout << fmt::format("  {:>5} volumes: populate {:>9.2f} ms, all froxel passes {:>9.2f} ms\n", n, populate,
+                                 total_ms(stats));
+    }
+    // The froxels against the brute-force per-pixel march of the same media, same run.
+    const brume::Scene scene = fog_bench_scene(16, brume::Quality::high);
+    brume::io::ImageRGBA32F froxel_image, brute_image;
+    const double froxel_ms = total_ms(froxel_pass_times(scene, w, h, frames, 0, &froxel_image));
+    const double brute_ms = total_ms(froxel_pass_times(scene, w, h, frames, 256, &brute_image));
+    std::cout << fmt::format("\n== froxel fog {}x{} high against a 256-step per-pixel march ==\n", w, h);
+    std::cout << fmt::format("  froxel passes {:.2f} ms, brute-force march {:.2f} ms: {:.1f}x faster\n", froxel_ms,
+                             brute_ms, brute_ms / froxel_ms);
+    if (reference) {
+        brume::reference::Options o;
+        o.spp = 16;
+        o.width = w;
+        o.height = h;
+        const auto ref = brume::reference::render(scene, o);
+        for (const auto* img : {&froxel_image, &brute_image}) {
+            brume::compare::CompareOptions co;
+            co.reference_stderr = &ref.standard_error;
+            const auto c = brume::compare::compare_images(*img, ref.radiance, co);
+            std::cout << fmt::format("  {} against the reference ({} spp): PSNR {:.1f} dB, mean relative error "
+                                     "{:.2f}%, p99 {:.2f}\n",
+                                     img == &froxel_image ? "froxels    " : "brute force", o.spp, c.psnr_db,
+                                     100.0 * c.mean_rel_error, c.p99_rel_error);
+        }
+    }
+}
+
 bool parse_size(const std::string& s, std::uint32_t& w, std::uint32_t& h) {
     return std::sscanf(s.c_str(), "%ux%u", &w, &h) == 2 && w > 0 && h > 0;
 }
@@ -240,6 +378,17 @@ int main(int argc, char** argv) {
             run_sky_benchmarks(w, h, frames);
         }
         run_atmosphere_benchmarks();
+        {
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> froxel_sizes;
+            std::size_t at = 0;
+            while (at < sizes.size()) {
+                const std::size_t comma = sizes.find(',', at);
+                std::uint32_t w, h;
+                if (parse_size(sizes.substr(at, comma - at), w, h)) froxel_sizes.push_back({w, h});
+                at = comma == std::string::npos ? sizes.size() : comma + 1;
+            }
+            run_froxel_benchmarks(froxel_sizes, frames, reference);
+        }
         if (reference) run_reference_benchmarks(480, 270);
     } catch (const brume::Error& e) {
         std::cerr << "error: " << e.what() << "\n";
