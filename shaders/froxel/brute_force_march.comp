@@ -17,9 +17,13 @@ layout(std140, set = 0, binding = 3) uniform Sky { SkyConstants sky; };
 layout(r32f, set = 0, binding = 4) readonly uniform image2DArray cascades;
 layout(r32f, set = 0, binding = 5) readonly uniform image2D scene_depth;  // reverse-Z
 layout(rgba16f, set = 0, binding = 6) uniform image2D color;
+layout(std430, set = 0, binding = 7) readonly buffer Bins { uvec2 bins[]; };  // offset, count
+layout(std430, set = 0, binding = 8) readonly buffer BinEntries { uint bin_entries[]; };
 layout(push_constant) uniform Push { uint steps; } push;
 
 GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
+uint br_volume_bin_count(uint bin) { return bins[bin].y; }
+uint br_volume_bin_entry(uint bin, uint k) { return bin_entries[bins[bin].x + k]; }
 GpuPointLight br_point_light(uint i) { return lights[i]; }
 float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
 #include "shared/froxel_media_body.h"
@@ -44,7 +48,9 @@ void main() {
         vec3 a = cam + dir * (d0 * metres_per_depth);
         vec3 b = cam + dir * (d1 * metres_per_depth);
         vec3 p = 0.5f * (a + b);
-        FroxelMedia m = froxel_media_at(p, froxel_height_fog_mean(a, b));
+        float z_mid = z_end * (float(i) + 0.5f) / float(push.steps);
+        ivec3 f = ivec3(pixel / int(froxel.grid.w), min(int(z_mid * float(froxel.grid.z)), int(froxel.grid.z) - 1));
+        FroxelMedia m = froxel_media_at(p, f, froxel_height_fog_mean(a, b));
         if (!(m.extinction > 0.0f)) continue;
         vec3 other = froxel_other_in_scatter(p, a, b, 0.0f, dir, m);
         vec4 media = vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE;

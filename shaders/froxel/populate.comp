@@ -21,8 +21,12 @@ layout(set = 0, binding = 6) uniform sampler3D prev_radiance;
 layout(rgba16f, set = 0, binding = 7) writeonly uniform image3D out_media;     // sigma_s, sigma_t
 layout(rgba16f, set = 0, binding = 8) writeonly uniform image3D out_radiance;  // S / sigma_t, visibility
 layout(rgba8, set = 0, binding = 9) writeonly uniform image3D out_phase;       // g0, g1, w
+layout(std430, set = 0, binding = 10) readonly buffer Bins { uvec2 bins[]; };  // offset, count
+layout(std430, set = 0, binding = 11) readonly buffer BinEntries { uint bin_entries[]; };
 
 GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
+uint br_volume_bin_count(uint bin) { return bins[bin].y; }
+uint br_volume_bin_entry(uint bin, uint k) { return bin_entries[bins[bin].x + k]; }
 GpuPointLight br_point_light(uint i) { return lights[i]; }
 float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
 #include "shared/froxel_media_body.h"

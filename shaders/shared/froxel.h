@@ -48,15 +48,21 @@ struct FroxelConstants {
     vec4 planet;                 // xyz the planet's centre in the scene (m); w its radius, 0 for
                                  // none: its ground ends the view rays that the host's depth
                                  // leaves open
+    uvec4 bins;                  // fog volume culling: x bin size (froxel columns), y bins across,
+                                 // z bins down
 };
-BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 15 * 16 + 32);
+BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 16 * 16 + 32);
 
 // An injected fog volume (the talk's VolumetricFogInjectInstanceData): a homogeneous medium
-// in a box turned about y, or a sphere.
+// in a box turned about y, or a sphere. Each frame the CPU culls them to the froxels they
+// can touch: a list per bin of froxel columns (FroxelConstants::bins; the includer's
+// br_volume_bin_count / br_volume_bin_entry) and a slice range per volume, so that a froxel
+// tests only the few volumes near it.
 struct GpuFogVolume {
     vec4 center_shape;  // xyz centre (m); w 0 box, 1 sphere
     vec4 extent;        // xyz box half extents (m); w sphere radius (m)
-    vec4 rotation;      // x cos, y sin of the box's turn about y; zw unused
+    vec4 rotation;      // x cos, y sin of the box's turn about y; z, w the first and last
+                        // slice it can touch this frame (culling)
     vec4 scattering;    // rgb sigma_s (1/m); w monochrome sigma_t (1/m)
     vec4 emission;      // rgb sigma_a L_e (per metre: the radiance it adds per metre)
     vec4 phase;         // g0, g1, weight of g1; w unused

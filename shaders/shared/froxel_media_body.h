@@ -3,6 +3,8 @@
 // includer defines
 //   FroxelConstants froxel;                     the volume's constants
 //   GpuFogVolume br_fog_volume(uint index);     index < froxel.counts.y
+//   uint br_volume_bin_count(uint bin);         volumes listed for a bin of columns
+//   uint br_volume_bin_entry(uint bin, uint k); the k-th one's index
 //   GpuPointLight br_point_light(uint index);   index < froxel.counts.x
 // and includes shared/froxel.h, shared/height_fog.h, shared/phase.h and shared/host_scene.h
 // (for GpuPointLight) first.
@@ -29,7 +31,16 @@ bool froxel_volume_contains(GpuFogVolume v, vec3 p) {
     return max(q.x, max(q.y, q.z)) <= 0.0f;
 }
 
-FroxelMedia froxel_media_at(vec3 p, float height_fog_extinction) {
+// The bin of froxel columns that holds froxel f's column.
+uint froxel_volume_bin(ivec3 f) {
+    uint size = max(froxel.bins.x, 1u);
+    uint bx = min(uint(max(f.x, 0)) / size, froxel.bins.y - 1u);
+    uint by = min(uint(max(f.y, 0)) / size, froxel.bins.z - 1u);
+    return by * froxel.bins.y + bx;
+}
+
+// The media at p, which lies in froxel f (its culling bin and slice).
+FroxelMedia froxel_media_at(vec3 p, ivec3 f, float height_fog_extinction) {
     FroxelMedia m;
     m.scattering = vec3(0.0f);
     m.extinction = 0.0f;
@@ -47,8 +58,12 @@ FroxelMedia froxel_media_at(vec3 p, float height_fog_extinction) {
         phase_sum += vec3(froxel.height_fog_phase) * w;
         phase_weight += w;
     }
-    for (uint i = 0u; i < froxel.counts.y; ++i) {
-        GpuFogVolume v = br_fog_volume(i);
+    uint bin = froxel_volume_bin(f);
+    uint listed = br_volume_bin_count(bin);
+    float slice = float(f.z);
+    for (uint k = 0u; k < listed; ++k) {
+        GpuFogVolume v = br_fog_volume(br_volume_bin_entry(bin, k));
+        if (slice < v.rotation.z || slice > v.rotation.w) continue;
         if (!froxel_volume_contains(v, p)) continue;
         vec3 sigma_s = vec3(v.scattering);
         m.scattering += sigma_s;

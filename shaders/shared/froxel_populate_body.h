@@ -14,7 +14,7 @@ void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(
     vec2 xy = vec2(float(f.x) + 0.5f + j.x, float(f.y) + 0.5f + j.y);
     vec3 seg_a = froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z)));
     vec3 seg_b = froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z) + 1.0f));
-    FroxelMedia m = froxel_media_at(p, froxel_height_fog_mean(seg_a, seg_b));
+    FroxelMedia m = froxel_media_at(p, f, froxel_height_fog_mean(seg_a, seg_b));
     float half_width = 0.5f * length(froxel_world_position(froxel, vec3(f) + vec3(1.5f, 0.5f, 0.5f) + j) - p);
     vec3 S = froxel_other_in_scatter(p, seg_a, seg_b, half_width, view_dir, m);
     vec3 over_t = m.extinction > 0.0f ? S / m.extinction : vec3(0.0f);

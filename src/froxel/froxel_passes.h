@@ -12,6 +12,8 @@ struct FroxelPassResources {
     gpu::Buffer& sky;        // SkyConstants: directional lights and the host's cascades
     gpu::Buffer& volumes;
     gpu::Buffer& lights;
+    gpu::Buffer& bins;         // culling: per bin (offset, count)
+    gpu::Buffer& bin_entries;  // volume indices
     gpu::Image& column_depth;  // 2D: farthest depth per column
     gpu::Image& froxel_depth;  // 2D: dilated
     gpu::Image& media;         // this frame's populate output

@@ -92,6 +92,85 @@ shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& v) {
     return g;
 }
 
+FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
+                              const glm::mat4& view_proj) {
+    const glm::vec3 cam(k.camera_position), forward(k.camera_forward);
+    const float near = k.camera_position.w, D = float(k.grid.z);
+    const glm::uvec2 columns(k.grid.x, k.grid.y);
+    // Each volume's column rectangle [x0, x1] x [y0, y1] (empty when it is out of view).
+    struct Rect {
+        glm::ivec2 lo, hi;
+        bool visible;
+    };
+    std::vector<Rect> rects(volumes.size());
+    for (std::size_t i = 0; i < volumes.size(); ++i) {
+        shd::GpuFogVolume& v = volumes[i];
+        const glm::vec3 c(v.center_shape);
+        const float r = v.center_shape.w > 0.5f ? v.extent.w : glm::length(glm::vec3(v.extent));
+        const float z = glm::dot(c - cam, forward);
+        Rect& rect = rects[i];
+        rect.visible = z + r > near && z - r < k.depth.f;
+        if (!rect.visible) {
+            v.rotation.z = 1.0f;  // an empty slice range
+            v.rotation.w = 0.0f;
+            continue;
+        }
+        v.rotation.z = std::floor(
+            std::clamp(shd::froxel_z01_from_depth(k.depth, std::max(z - r, near)), 0.0f, 1.0f) * D);
+        v.rotation.w = std::min(
+            D - 1.0f, std::floor(std::clamp(shd::froxel_z01_from_depth(k.depth, z + r), 0.0f, 1.0f) * D));
+        rect.lo = glm::ivec2(0);
+        rect.hi = glm::ivec2(columns) - 1;
+        if (z - r <= near) continue;  // straddles the camera plane: everywhere on screen
+        // The screen rectangle of the sphere's bounding box's corners.
+        glm::vec2 lo(1e30f), hi(-1e30f);
+        for (int corner = 0; corner < 8; ++corner) {
+            const glm::vec3 q = c + glm::vec3(corner & 1 ? r : -r, corner & 2 ? r : -r, corner & 4 ? r : -r);
+            const glm::vec4 clip = view_proj * glm::vec4(q, 1.0f);
+            const glm::vec2 pixel = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(k.screen);
+            lo = glm::min(lo, pixel);
+            hi = glm::max(hi, pixel);
+        }
+        const float tile = float(k.grid.w);
+        rect.lo = glm::clamp(glm::ivec2(glm::floor(lo / tile)), glm::ivec2(0), glm::ivec2(columns) - 1);
+        rect.hi = glm::clamp(glm::ivec2(glm::floor(hi / tile)), glm::ivec2(0), glm::ivec2(columns) - 1);
+        if (hi.x < 0.0f || hi.y < 0.0f || lo.x >= float(columns.x) * tile || lo.y >= float(columns.y) * tile)
+            rect.visible = false;
+    }
+    FogVolumeBins b;
+    for (b.bin_size = 4;; b.bin_size *= 2) {
+        b.bins_x = (columns.x + b.bin_size - 1) / b.bin_size;
+        b.bins_y = (columns.y + b.bin_size - 1) / b.bin_size;
+        std::uint64_t total = 0;
+        for (const Rect& rect : rects)
+            if (rect.visible)
+                total += std::uint64_t(rect.hi.x / int(b.bin_size) - rect.lo.x / int(b.bin_size) + 1) *
+                         std::uint64_t(rect.hi.y / int(b.bin_size) - rect.lo.y / int(b.bin_size) + 1);
+        if (total <= k_max_bin_entries || (b.bins_x == 1 && b.bins_y == 1)) break;
+    }
+    b.bins.assign(std::size_t(b.bins_x) * b.bins_y, glm::uvec2(0));
+    for (const Rect& rect : rects)
+        if (rect.visible)
+            for (int y = rect.lo.y / int(b.bin_size); y <= rect.hi.y / int(b.bin_size); ++y)
+                for (int x = rect.lo.x / int(b.bin_size); x <= rect.hi.x / int(b.bin_size); ++x)
+                    ++b.bins[std::size_t(y) * b.bins_x + std::size_t(x)].y;
+    std::uint32_t offset = 0;
+    for (glm::uvec2& bin : b.bins) {
+        bin.x = offset;
+        offset += bin.y;
+        bin.y = 0;
+    }
+    b.entries.resize(offset);
+    for (std::size_t i = 0; i < rects.size(); ++i)
+        if (rects[i].visible)
+            for (int y = rects[i].lo.y / int(b.bin_size); y <= rects[i].hi.y / int(b.bin_size); ++y)
+                for (int x = rects[i].lo.x / int(b.bin_size); x <= rects[i].hi.x / int(b.bin_size); ++x) {
+                    glm::uvec2& bin = b.bins[std::size_t(y) * b.bins_x + std::size_t(x)];
+                    b.entries[bin.x + bin.y++] = std::uint32_t(i);
+                }
+    return b;
+}
+
 FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint32_t width,
                            std::uint32_t height, const FroxelSettings& settings)
     : context_(context), settings_(settings), width_(width), height_(height) {
@@ -115,6 +194,19 @@ FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint3
                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     light_buffer_ = gpu::Buffer::create(context, "froxel point lights", light_bytes,
                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const std::uint64_t bin_bytes = std::uint64_t(grid_.x) * grid_.y * sizeof(glm::uvec2);
+    const std::uint64_t entry_bytes = std::uint64_t(k_max_bin_entries) * sizeof(std::uint32_t);
+    bin_buffer_ = gpu::Buffer::create(context, "fog volume bins", bin_bytes,
+                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    bin_entry_buffer_ = gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
+                                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    for (int i = 0; i < 2; ++i) {
+        bin_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volume bins staging {}", i), bin_bytes,
+                                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
+        bin_entry_staging_[i] =
+            gpu::Buffer::create(context, fmt::format("fog volume bin entries staging {}", i), entry_bytes,
+                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
+    }
     for (int i = 0; i < 2; ++i) {
         volume_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volumes staging {}", i), volume_bytes,
                                                  VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
@@ -215,14 +307,29 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     if (!(f.previous_pre_exposure > 0.0f) || !std::isfinite(f.previous_pre_exposure))
         f.previous_pre_exposure = f.pre_exposure;
     constants_ = make_constants(f);
+    // Cull the volumes to the froxels they can touch.
+    std::vector<shd::GpuFogVolume> volumes = volumes_;
+    const FogVolumeBins bins = bin_fog_volumes(volumes, constants_, frame.camera.view_proj);
+    constants_.bins = glm::uvec4(bins.bin_size, bins.bins_x, bins.bins_y, 0u);
     rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));
     rec.update_buffer(sky_buffer_, frame.sky, sizeof(shd::SkyConstants));
-    // This frame's volumes and lights, through the staging buffer of its parity.
+    // This frame's volumes, lights and culling lists, through the staging buffers of its
+    // parity.
     const std::uint32_t parity = frame.frame_index & 1u;
-    if (!volumes_.empty()) {
-        const std::uint64_t bytes = volumes_.size() * sizeof(shd::GpuFogVolume);
-        std::memcpy(volume_staging_[parity].mapped(), volumes_.data(), bytes);
+    if (!volumes.empty()) {
+        const std::uint64_t bytes = volumes.size() * sizeof(shd::GpuFogVolume);
+        std::memcpy(volume_staging_[parity].mapped(), volumes.data(), bytes);
         rec.copy_buffer(volume_staging_[parity], volume_buffer_, bytes);
+    }
+    {
+        const std::uint64_t bytes = bins.bins.size() * sizeof(glm::uvec2);
+        std::memcpy(bin_staging_[parity].mapped(), bins.bins.data(), bytes);
+        rec.copy_buffer(bin_staging_[parity], bin_buffer_, bytes);
+    }
+    if (!bins.entries.empty()) {
+        const std::uint64_t bytes = bins.entries.size() * sizeof(std::uint32_t);
+        std::memcpy(bin_entry_staging_[parity].mapped(), bins.entries.data(), bytes);
+        rec.copy_buffer(bin_entry_staging_[parity], bin_entry_buffer_, bytes);
     }
     if (!lights_.empty()) {
         const std::uint64_t bytes = lights_.size() * sizeof(shd::GpuPointLight);
@@ -245,7 +352,9 @@ void FroxelVolume::record_brute_force(gpu::Recorder& rec, const FroxelFrame& fra
                   {3, nullptr, &sky_buffer_},
                   {4, frame.cascades},
                   {5, frame.depth},
-                  {6, frame.color}},
+                  {6, frame.color},
+                  {7, nullptr, &bin_buffer_},
+                  {8, nullptr, &bin_entry_buffer_}},
                  &push, sizeof(push), p.groups_for({width_, height_, 1}));
 }
 
@@ -254,10 +363,10 @@ void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
     upload_frame(rec, frame);
     const std::uint32_t history = current_;
     current_ ^= 1u;
-    FroxelPassResources r{constants_buffer_, sky_buffer_,   volume_buffer_,     light_buffer_,
-                          column_depth_,     froxel_depth_, media_[current_],   radiance_[current_],
-                          media_[history],   radiance_[history], phase_,        scatter_,
-                          extinction_,       grid_};
+    FroxelPassResources r{constants_buffer_, sky_buffer_,      volume_buffer_,  light_buffer_,
+                          bin_buffer_,       bin_entry_buffer_, column_depth_,   froxel_depth_,
+                          media_[current_],  radiance_[current_], media_[history], radiance_[history],
+                          phase_,            scatter_,          extinction_,     grid_};
     record_froxel_depth_pass(rec, r, *frame.depth);
     record_populate_pass(rec, r, *frame.cascades);
     record_in_scatter_pass(rec, r, frame.atmosphere);

@@ -39,6 +39,20 @@ FroxelSettings froxel_settings(Quality quality);
 
 // Hard limit on injected fog volumes per frame (their buffer is sized for it).
 inline constexpr std::uint32_t k_max_fog_volumes = 4096;
+// Room for the culling lists (volume indices over all bins); when a frame's volumes would
+// need more, the bins are made coarser until they fit.
+inline constexpr std::uint32_t k_max_bin_entries = 1u << 18;
+
+// The culling of one frame: for each bin of bin_size x bin_size froxel columns, the
+// volumes whose bounding sphere's screen rectangle touches it (offset and count into
+// `entries`), and each volume's first and last slice (GpuFogVolume::rotation.zw).
+struct FogVolumeBins {
+    std::uint32_t bin_size = 4, bins_x = 0, bins_y = 0;
+    std::vector<glm::uvec2> bins;
+    std::vector<std::uint32_t> entries;
+};
+FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
+                              const glm::mat4& view_proj);
 
 // Checks a fog volume as the API receives it (the scene file's checks are scene_file.cpp's):
 // throws brume::Error naming `where` (e.g. "fog volume 3") and the field when a size is not
@@ -115,8 +129,9 @@ private:
     shd::FroxelConstants constants_{};
 
     gpu::Buffer constants_buffer_, sky_buffer_;
-    gpu::Buffer volume_buffer_, light_buffer_;
-    std::array<gpu::Buffer, 2> volume_staging_, light_staging_;  // by frame parity
+    gpu::Buffer volume_buffer_, light_buffer_, bin_buffer_, bin_entry_buffer_;
+    // By frame parity, so that a frame in flight keeps its own.
+    std::array<gpu::Buffer, 2> volume_staging_, light_staging_, bin_staging_, bin_entry_staging_;
     gpu::Image column_depth_, froxel_depth_;
     std::array<gpu::Image, 2> media_, radiance_;  // ping-pong: current and history
     gpu::Image phase_, scatter_, extinction_;

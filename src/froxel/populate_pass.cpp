@@ -17,7 +17,9 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
                   {6, &r.prev_radiance},
                   {7, &r.media},
                   {8, &r.radiance},
-                  {9, &r.phase}},
+                  {9, &r.phase},
+                  {10, nullptr, &r.bins},
+                  {11, nullptr, &r.bin_entries}},
                  nullptr, 0, p.groups_for(r.grid));
 }
 

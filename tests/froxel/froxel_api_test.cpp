@@ -76,3 +76,80 @@ TEST_F(FroxelApi, InvalidFogVolumesAreRefusedByIndexAndField) {
 
 }  // namespace
 }  // namespace brume
+
+namespace brume {
+namespace {
+
+// The culling may only skip what cannot matter: for sample points across the whole grid
+// (the corners of every froxel, just inside), each volume that contains a point must be listed
+// in the point's bin and its slice range. 300 volumes of all sizes, some around the camera.
+TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
+    Scene s;
+    s.source = "<culling>";
+    s.geometry.terrain.enabled = false;
+    s.camera.position = {0.0f, 2.0f, 0.0f};
+    s.camera.target = {3.0f, 1.0f, -10.0f};
+    s.camera.fov_y_deg = 70.0f;
+    s.output = {320, 180, 1};
+    std::uint32_t seed = 7u;
+    auto next = [&] {
+        seed = seed * 1664525u + 1013904223u;
+        return float(seed >> 8) / 16777216.0f;
+    };
+    for (int i = 0; i < 300; ++i) {
+        MediumVolume v;
+        v.shape = i % 3 ? VolumeShape::box : VolumeShape::sphere;
+        v.center = {-40.0f + 80.0f * next(), -5.0f + 15.0f * next(), 10.0f - 70.0f * next()};
+        v.half_extents = {0.2f + 4.0f * next(), 0.2f + 4.0f * next(), 0.2f + 4.0f * next()};
+        v.rotation_y_deg = 360.0f * next();
+        v.radius_m = 0.2f + 5.0f * next();
+        v.sigma_s = glm::vec3(0.1f);
+        s.media.volumes.push_back(v);
+    }
+    HostScene host(ctx(), s, s.output.width, s.output.height);
+    test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
+    froxel::FroxelVolume& fv = *host.state().froxels;
+    shd::FroxelConstants k = fv.constants();
+    std::vector<shd::GpuFogVolume> volumes;
+    for (const auto& v : s.media.volumes) volumes.push_back(froxel::make_gpu_fog_volume(v));
+    const froxel::FogVolumeBins bins = froxel::bin_fog_volumes(volumes, k, host.state().camera.view_proj);
+    std::size_t hits = 0, listed_total = bins.entries.size();
+    for (std::uint32_t z = 0; z < k.grid.z; ++z)
+        for (std::uint32_t y = 0; y < k.grid.y; ++y)
+            for (std::uint32_t x = 0; x < k.grid.x; ++x)
+                for (int sample = 0; sample < 8; ++sample) {
+                    const glm::vec3 f = glm::vec3(x, y, z) +
+                                        (glm::vec3(sample & 1, (sample >> 1) & 1, sample >> 2) * 0.98f + 0.01f);
+                    const glm::vec3 p = shd::froxel_world_position(k, f);
+                    const std::uint32_t bin = std::min(x / bins.bin_size, bins.bins_x - 1) +
+                                              std::min(y / bins.bin_size, bins.bins_y - 1) * bins.bins_x;
+                    for (std::uint32_t i = 0; i < volumes.size(); ++i) {
+                        const shd::GpuFogVolume& v = volumes[i];
+                        const glm::vec3 d = p - glm::vec3(v.center_shape);
+                        bool inside;
+                        if (v.center_shape.w > 0.5f) {
+                            inside = glm::dot(d, d) <= v.extent.w * v.extent.w;
+                        } else {
+                            const glm::vec3 local(v.rotation.x * d.x + v.rotation.y * d.z, d.y,
+                                                  -v.rotation.y * d.x + v.rotation.x * d.z);
+                            inside = glm::all(glm::lessThanEqual(glm::abs(local), glm::vec3(v.extent)));
+                        }
+                        if (!inside) continue;
+                        ++hits;
+                        ASSERT_TRUE(float(z) >= v.rotation.z && float(z) <= v.rotation.w)
+                            << "volume " << i << " outside its slice range at froxel " << x << " " << y << " " << z;
+                        const glm::uvec2 b = bins.bins[bin];
+                        bool listed = false;
+                        for (std::uint32_t e = 0; e < b.y; ++e) listed = listed || bins.entries[b.x + e] == i;
+                        ASSERT_TRUE(listed) << "volume " << i << " not in the bin of froxel " << x << " " << y << " " << z;
+                    }
+                }
+    std::printf("culling: %zu point-volume hits checked; %zu list entries for %zu volumes over %u bins\n", hits,
+                listed_total, volumes.size(), bins.bins_x * bins.bins_y);
+    EXPECT_GT(hits, 1000u);
+    // It must cull: far fewer entries than every volume in every bin (measured 21%).
+    EXPECT_LT(listed_total, volumes.size() * bins.bins.size() / 3);
+}
+
+}  // namespace
+}  // namespace brume

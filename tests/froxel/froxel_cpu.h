@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "froxel/froxel_volume.h"
 #include "gpu/context_state.h"
 #include "io/gpu_readback.h"
 #include "shared/froxel.h"
@@ -50,13 +51,16 @@ inline Volume4 read_volume(gpu::Context& ctx, gpu::Image& image) {
 struct FroxelCpu {
     FroxelConstants froxel{};
     SkyConstants sky{};
-    std::vector<GpuFogVolume> volumes;
+    std::vector<GpuFogVolume> volumes;   // culled (bin_fog_volumes) for this frame
+    froxel::FogVolumeBins bins;
     std::vector<GpuPointLight> lights;
     const std::vector<float>* cascade_texels = nullptr;  // layer-major
     const Volume4* integrated_scatter = nullptr;
     const Volume4* integrated_transmittance = nullptr;
 
     GpuFogVolume br_fog_volume(uint i) const { return volumes[i]; }
+    uint br_volume_bin_count(uint bin) const { return bins.bins[bin].y; }
+    uint br_volume_bin_entry(uint bin, uint k) const { return bins.entries[bins.bins[bin].x + k]; }
     GpuPointLight br_point_light(uint i) const { return lights[i]; }
     float br_cascade_texel(ivec3 t) const {
         const auto res = std::size_t(sky.cascade_params.x);

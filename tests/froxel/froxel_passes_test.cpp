@@ -97,6 +97,8 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     ASSERT_LT(cpu.froxel.prev_camera_position.w, 0.5f) << "the first frame must not use history";
     cpu.sky = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, 0u, 0.0f);
     for (const auto& v : scene.media.volumes) cpu.volumes.push_back(froxel::make_gpu_fog_volume(v));
+    cpu.bins = froxel::bin_fog_volumes(cpu.volumes, cpu.froxel, st.camera.view_proj);
+    ASSERT_EQ(cpu.froxel.bins.x, cpu.bins.bin_size);
     cpu.lights = st.data.lights;
     const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx(), host.cascades());
     std::vector<float> cascades(cascades_img.pixel_count());
