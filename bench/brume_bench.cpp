@@ -278,7 +278,7 @@ void run_froxel_benchmarks(const std::vector<std::pair<std::uint32_t, std::uint3
             std::cout << brume::gpu::format_timing_table(froxel_pass_times(fog_bench_scene(16, quality), w, h, frames, 0));
         }
     const auto [w, h] = sizes.front();
-    std::cout << fmt::format("\n== froxel fog {}x{} high: scaling with injected volumes (no culling yet) ==\n", w, h);
+    std::cout << fmt::format("\n== froxel fog {}x{} high: scaling with injected volumes (culled to bins of froxel columns) ==\n", w, h);
     for (std::uint32_t n : {1u, 100u, 1000u}) {
         const auto stats = froxel_pass_times(fog_bench_scene(n, brume::Quality::high), w, h, frames, 0);
         double populate = 0.0;

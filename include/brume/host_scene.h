@@ -97,6 +97,11 @@ public:
     // AOV: 0..1 visibility of opaque pixels from the cascades' light: the sun, or the
     // moon while the sun is below the horizon.
     gpu::Image& sun_visibility();
+    // The froxel volume's AOVs (throw brume::Error when the scene has none): rgb the light
+    // the fog and air add in front of each pixel (cd/m^2), a the froxel slice of its depth;
+    // rgb the transmittance to it.
+    gpu::Image& fog_in_scatter();
+    gpu::Image& fog_transmittance();
 
     HostSceneState& state() { return *state_; }
 

@@ -9,6 +9,10 @@ layout(set = 0, binding = 1) uniform sampler3D integrated_scatter;
 layout(set = 0, binding = 2) uniform sampler3D integrated_transmittance;
 layout(r32f, set = 0, binding = 3) readonly uniform image2D scene_depth;  // reverse-Z
 layout(rgba16f, set = 0, binding = 4) uniform image2D color;
+// AOVs: the light the volume adds in front of the pixel (cd/m^2) and the slice its depth
+// falls in; the transmittance to it.
+layout(rgba16f, set = 0, binding = 5) writeonly uniform image2D aov_in_scatter;
+layout(rgba16f, set = 0, binding = 6) writeonly uniform image2D aov_transmittance;
 
 void br_integrated(vec3 uvw, out vec3 L, out vec3 T) {
     L = textureLod(integrated_scatter, uvw, 0.0f).rgb;
@@ -21,7 +25,14 @@ void main() {
     if (pixel.x >= int(froxel.screen.x) || pixel.y >= int(froxel.screen.y)) return;
     vec3 L;
     vec3 T;
-    froxel_lookup(vec2(pixel) + vec2(0.5f), imageLoad(scene_depth, pixel).r, L, T);
+    vec2 centre = vec2(pixel) + vec2(0.5f);
+    float device_depth = imageLoad(scene_depth, pixel).r;
+    froxel_lookup(centre, device_depth, L, T);
     vec3 c = imageLoad(color, pixel).rgb;
-    imageStore(color, pixel, vec4(min(c * T + L / froxel.exposure.x, vec3(65504.0f)), 1.0f));
+    vec3 added = min(L / froxel.exposure.x, vec3(65504.0f));
+    imageStore(color, pixel, vec4(min(c * T + added, vec3(65504.0f)), 1.0f));
+    float slice = floor(clamp(froxel_z01_from_depth(froxel.depth, froxel_scene_depth(froxel, centre, device_depth)),
+                              0.0f, 1.0f) * float(froxel.grid.z));
+    imageStore(aov_in_scatter, pixel, vec4(added, min(slice, float(froxel.grid.z) - 1.0f)));
+    imageStore(aov_transmittance, pixel, vec4(T, 1.0f));
 }

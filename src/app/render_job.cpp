@@ -19,8 +19,8 @@
 namespace brume {
 
 const std::vector<std::string>& known_aovs() {
-    static const std::vector<std::string> aovs = {"depth", "normal", "albedo", "motion",
-                                                  "shadow"};
+    static const std::vector<std::string> aovs = {"depth",  "normal",    "albedo",        "motion",
+                                                  "shadow", "inscatter", "transmittance", "slice"};
     return aovs;
 }
 
@@ -43,8 +43,12 @@ Scene apply_render_options(const Scene& scene, const RenderOptions& options) {
     for (const auto& aov : options.aovs)
         if (std::find(known_aovs().begin(), known_aovs().end(), aov) == known_aovs().end())
             throw Error(fmt::format("--aov '{}': unknown; known AOVs are depth, normal, albedo, "
-                                    "motion, shadow",
+                                    "motion, shadow, inscatter, transmittance, slice",
                                     aov));
+    const bool fog = s.media.height_fog.enabled || !s.media.volumes.empty() || s.atmosphere.enabled;
+    for (const auto& aov : options.aovs)
+        if (!fog && (aov == "inscatter" || aov == "transmittance" || aov == "slice"))
+            throw Error(fmt::format("--aov {}: {} has no fog, fog volume or atmosphere", aov, s.source));
     return s;
 }
 
@@ -173,6 +177,14 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
                                   "Z");
                 } else if (aov == "shadow") {
                     io::write_exr(path, io::read_image_channel(context, host.sun_visibility()), "Y");
+                } else if (aov == "inscatter") {
+                    io::write_exr(path, io::read_image_rgba(context, host.fog_in_scatter()), io::ExrChannels::rgb,
+                                  io::ExrPixelType::float32);
+                } else if (aov == "transmittance") {
+                    io::write_exr(path, io::read_image_rgba(context, host.fog_transmittance()),
+                                  io::ExrChannels::rgb, io::ExrPixelType::float32);
+                } else if (aov == "slice") {
+                    io::write_exr(path, io::read_image_channel(context, host.fog_in_scatter(), 3), "Y");
                 } else {
                     gpu::Image& img = aov == "normal"   ? host.normal()
                                       : aov == "albedo" ? host.albedo()

@@ -5,7 +5,8 @@ namespace brume::froxel {
 // The host's colour seen through the integrated volume at each pixel's depth
 // (froxel/apply.comp).
 void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth, gpu::Image& color,
-                       std::uint32_t width, std::uint32_t height) {
+                       gpu::Image& aov_in_scatter, gpu::Image& aov_transmittance, std::uint32_t width,
+                       std::uint32_t height) {
     gpu::ScopedPass pass(rec, "froxel apply");
     auto& p = rec.context().pipeline("froxel/apply");
     rec.dispatch(p,
@@ -13,7 +14,9 @@ void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& s
                   {1, &r.scatter},
                   {2, &r.extinction},
                   {3, &scene_depth},
-                  {4, &color}},
+                  {4, &color},
+                  {5, &aov_in_scatter},
+                  {6, &aov_transmittance}},
                  nullptr, 0, p.groups_for({width, height, 1}));
 }
 

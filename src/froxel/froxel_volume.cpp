@@ -222,6 +222,9 @@ FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint3
             make_image(context, fmt::format("froxel radiance {}", "AB"[i]), VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
     }
     phase_ = make_image(context, "froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_);
+    aov_in_scatter_ = make_image(context, "fog in-scatter AOV", VK_FORMAT_R16G16B16A16_SFLOAT, {width, height, 1});
+    aov_transmittance_ =
+        make_image(context, "fog transmittance AOV", VK_FORMAT_R16G16B16A16_SFLOAT, {width, height, 1});
     scatter_ = make_image(context, "froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
     extinction_ = make_image(context, "froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
 
@@ -371,7 +374,7 @@ void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
     record_populate_pass(rec, r, *frame.cascades);
     record_in_scatter_pass(rec, r, frame.atmosphere);
     record_integrate_pass(rec, r);
-    record_apply_pass(rec, r, *frame.depth, *frame.color, width_, height_);
+    record_apply_pass(rec, r, *frame.depth, *frame.color, aov_in_scatter_, aov_transmittance_, width_, height_);
     history_written_ = true;
     changed_ = 0;
 }

@@ -110,6 +110,10 @@ public:
     gpu::Image& phase() { return phase_; }
     gpu::Image& integrated_scatter() { return scatter_; }
     gpu::Image& integrated_transmittance() { return extinction_; }
+    // Per pixel (after record): rgb the light the volume adds in front (cd/m^2), a the
+    // slice index of the pixel's depth; and rgb the transmittance to it.
+    gpu::Image& aov_in_scatter() { return aov_in_scatter_; }
+    gpu::Image& aov_transmittance() { return aov_transmittance_; }
 
     // Fills the constants of a frame (what record() uploads); for the CPU references.
     shd::FroxelConstants make_constants(const FroxelFrame& frame) const;
@@ -135,6 +139,7 @@ private:
     gpu::Image column_depth_, froxel_depth_;
     std::array<gpu::Image, 2> media_, radiance_;  // ping-pong: current and history
     gpu::Image phase_, scatter_, extinction_;
+    gpu::Image aov_in_scatter_, aov_transmittance_;
     std::uint32_t current_ = 0;
     bool history_written_ = false;
     // What changed since the last recorded frame (FroxelConstants::exposure.w).

@@ -190,5 +190,13 @@ gpu::Image& HostScene::motion() { return state_->motion; }
 gpu::Image& HostScene::cascades() { return state_->cascades; }
 gpu::Image& HostScene::color() { return state_->color; }
 gpu::Image& HostScene::sun_visibility() { return state_->sun_visibility; }
+gpu::Image& HostScene::fog_in_scatter() {
+    if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no in-scatter AOV");
+    return state_->froxels->aov_in_scatter();
+}
+gpu::Image& HostScene::fog_transmittance() {
+    if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no transmittance AOV");
+    return state_->froxels->aov_transmittance();
+}
 
 }  // namespace brume

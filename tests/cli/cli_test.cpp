@@ -68,6 +68,33 @@ TEST(Cli, RendersTheDefaultSceneWithAovsAndTimings) {
     fs::remove_all(out);
 }
 
+// The fog's AOVs: in-scatter, transmittance, slice; refused by name for a scene without fog.
+TEST(Cli, WritesTheFogAovs) {
+    const fs::path out = temp_dir("fog-aovs");
+    const CliRun r = run("render " + std::string(BRUME_TEST_SCENES) + "/ka_height_fog.json --out " + out.string() +
+                         " --width 32 --height 18 --aov inscatter,transmittance,slice --validation");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("froxel populate"), std::string::npos) << r.output;
+    const auto t = brume::io::read_exr((out / "transmittance.exr").string());
+    ASSERT_EQ(t.width, 32u);
+    for (std::size_t i = 0; i < t.pixel_count(); ++i) {
+        EXPECT_GE(t.pixels[i * 4], 0.0f);
+        EXPECT_LE(t.pixels[i * 4], 1.0f);
+    }
+    const auto slice = brume::io::read_exr((out / "slice.exr").string());
+    for (std::size_t i = 0; i < slice.pixel_count(); ++i) {
+        const float v = slice.pixels[i * 4];
+        EXPECT_EQ(v, std::floor(v));
+        EXPECT_GE(v, 0.0f);
+    }
+    EXPECT_TRUE(fs::exists(out / "inscatter.exr"));
+    const CliRun bad = run("render " + std::string(BRUME_TEST_SCENES) + "/minimal.json --out " + out.string() +
+                           " --width 8 --height 8 --aov slice");
+    EXPECT_EQ(bad.exit_code, 1) << bad.output;
+    EXPECT_NE(bad.output.find("no fog"), std::string::npos) << bad.output;
+    fs::remove_all(out);
+}
+
 TEST(Cli, NumbersSequences) {
     const fs::path out = temp_dir("sequence");
     const CliRun r = run("render --out " + out.string() + " --width 16 --height 16 --quality low --frames 2");

@@ -213,19 +213,34 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     const io::ImageRGBA32F out = io::read_image_rgba(ctx(), host.color());
     cpu.integrated_scatter = &L;
     cpu.integrated_transmittance = &T;
+    const io::ImageRGBA32F aov_l = io::read_image_rgba(ctx(), fv.aov_in_scatter());
+    const io::ImageRGBA32F aov_t = io::read_image_rgba(ctx(), fv.aov_transmittance());
+    float worst_aov = 0.0f, aov_max = 0.0f;
+    for (std::size_t i = 0; i < aov_l.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) aov_max = std::max(aov_max, aov_l.pixels[i * 4 + c]);
     float worst_apply = 0.0f, out_max = 0.0f;
     for (float v : out.pixels) out_max = std::max(out_max, v);
     for (std::uint32_t y = 0; y < out.height; ++y)
         for (std::uint32_t x = 0; x < out.width; ++x) {
             glm::vec3 l, t;
             cpu.froxel_lookup(glm::vec2(x, y) + glm::vec2(0.5f), depth.at(x, y)[0], l, t);
+            const float slice = std::floor(
+                std::clamp(shd::froxel_z01_from_depth(
+                               cpu.froxel.depth, shd::froxel_scene_depth(cpu.froxel, glm::vec2(x, y) + 0.5f,
+                                                                         depth.at(x, y)[0])),
+                           0.0f, 1.0f) *
+                float(grid.z));
+            EXPECT_EQ(aov_l.at(x, y)[3], std::min(slice, float(grid.z) - 1.0f)) << x << " " << y;
             for (int c = 0; c < 3; ++c) {
+                worst_aov = std::max(worst_aov, rel(aov_l.at(x, y)[c], l[c] / cpu.froxel.exposure.x, 1e-3f * aov_max));
+                worst_aov = std::max(worst_aov, std::abs(aov_t.at(x, y)[c] - t[c]));
                 const float want = lit.at(x, y)[c] * t[c] + l[c] / cpu.froxel.exposure.x;
                 // lavapipe's trilinear weights have 8 fractional bits: 2e-3 of a texel step.
                 worst_apply = std::max(worst_apply, rel(out.at(x, y)[c], want, 1e-3f * out_max));
             }
         }
     EXPECT_LT(worst_apply, 5e-3f);
+    EXPECT_LT(worst_aov, 5e-3f);  // the AOVs: the same lookup, in half floats
     std::printf("froxel %ux%ux%u: depth %.1e, media %.1e, radiance %.1e, visibility %.1e, phase %.1e, "
                 "integrated L %.1e T %.1e, apply %.1e\n",
                 grid.x, grid.y, grid.z, worst_depth, worst_media, worst_radiance, worst_visibility, worst_phase,

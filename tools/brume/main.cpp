@@ -190,7 +190,8 @@ int main(int argc, char** argv) {
     render->add_option("--quality", quality, "quality preset: low, medium, high, ultra")
         ->check(CLI::IsMember({"low", "medium", "high", "ultra"}));
     render->add_option("--aov", aov_list,
-                       "comma-separated extra outputs: depth, normal, albedo, motion, shadow");
+                       "comma-separated extra outputs: depth, normal, albedo, motion, shadow, "
+                       "inscatter, transmittance, slice (the fog's)");
     add_device_options(render);
 
     auto* info = app.add_subcommand("info", "list Vulkan devices and the chosen one's limits");
