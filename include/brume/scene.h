@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,25 @@ enum class VolumeShape : std::uint32_t { box = 0, sphere = 1 };
 
 // A homogeneous participating medium inside a shape. Overlapping media add their
 // coefficients. Emission is the talk's form: it adds sigma_a * emission per metre.
+// A 3D density texture for a fog volume: dims.x * dims.y * dims.z texels, 0..255 (density
+// 0..1), x fastest, then y, then z. Loaded from a scene file's greyscale PNG (the z-slices
+// stacked top to bottom) or made by a host (a VFX system's).
+struct DensityTexture {
+    glm::uvec3 dims{0};
+    std::vector<std::uint8_t> texels;
+};
+
+// How a volume reads its density texture: its box (a sphere: the box around it) maps to
+// [0, 1]^3, times `scale`, plus `offset` and `scroll` x time (seconds: frame / fps), the
+// texture repeating; trilinear between texel centres. The density multiplies the
+// volume's scattering, absorption and emission.
+struct DensityTextureUse {
+    std::shared_ptr<const DensityTexture> texture;  // null: uniform density 1
+    std::string file;                               // where it came from (scene files)
+    std::uint32_t slices = 0;
+    glm::vec3 scale{1.0f}, offset{0.0f}, scroll{0.0f};
+};
+
 struct MediumVolume {
     VolumeShape shape = VolumeShape::box;
     glm::vec3 center{0.0f};
@@ -150,6 +170,7 @@ struct MediumVolume {
     glm::vec3 sigma_a{0.0f};       // absorption coefficient (1/m)
     glm::vec3 emission{0.0f};      // emitted radiance L_e (cd/m^2), weighted by sigma_a
     PhaseDesc phase;
+    DensityTextureUse density;     // optional 3D density texture
 };
 
 struct MediaDesc {
@@ -193,6 +214,8 @@ struct SceneLimits {
     static constexpr std::uint32_t max_point_lights = 1024;
     static constexpr std::uint32_t max_primitives = 1024;
     static constexpr std::uint32_t max_medium_volumes = 4096;
+    static constexpr std::uint32_t max_density_texture_side = 256;       // texels
+    static constexpr std::uint64_t max_density_texels = 16u << 20;       // all textures
     static constexpr std::uint32_t max_terrain_resolution = 8192;
     static constexpr float max_coordinate_m = 1.0e6f;
 };

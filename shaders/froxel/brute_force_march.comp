@@ -19,10 +19,12 @@ layout(r32f, set = 0, binding = 5) readonly uniform image2D scene_depth;  // rev
 layout(rgba16f, set = 0, binding = 6) uniform image2D color;
 layout(std430, set = 0, binding = 7) readonly buffer Bins { uvec2 bins[]; };  // offset, count
 layout(std430, set = 0, binding = 8) readonly buffer BinEntries { uint bin_entries[]; };
+layout(std430, set = 0, binding = 9) readonly buffer Density { uint density_words[]; };  // 4 texels each
 layout(push_constant) uniform Push { uint steps; } push;
 
 GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
 uint br_volume_bin_count(uint bin) { return bins[bin].y; }
+float br_density_texel(uint i) { return float((density_words[i >> 2] >> ((i & 3u) * 8u)) & 0xFFu) * (1.0f / 255.0f); }
 uint br_volume_bin_entry(uint bin, uint k) { return bin_entries[bins[bin].x + k]; }
 GpuPointLight br_point_light(uint i) { return lights[i]; }
 float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }

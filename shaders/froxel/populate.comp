@@ -23,9 +23,11 @@ layout(rgba16f, set = 0, binding = 8) writeonly uniform image3D out_radiance;  /
 layout(rgba8, set = 0, binding = 9) writeonly uniform image3D out_phase;       // g0, g1, w
 layout(std430, set = 0, binding = 10) readonly buffer Bins { uvec2 bins[]; };  // offset, count
 layout(std430, set = 0, binding = 11) readonly buffer BinEntries { uint bin_entries[]; };
+layout(std430, set = 0, binding = 12) readonly buffer Density { uint density_words[]; };  // 4 texels each
 
 GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
 uint br_volume_bin_count(uint bin) { return bins[bin].y; }
+float br_density_texel(uint i) { return float((density_words[i >> 2] >> ((i & 3u) * 8u)) & 0xFFu) * (1.0f / 255.0f); }
 uint br_volume_bin_entry(uint bin, uint k) { return bin_entries[bins[bin].x + k]; }
 GpuPointLight br_point_light(uint i) { return lights[i]; }
 float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }

@@ -66,8 +66,11 @@ struct GpuFogVolume {
     vec4 scattering;    // rgb sigma_s (1/m); w monochrome sigma_t (1/m)
     vec4 emission;      // rgb sigma_a L_e (per metre: the radiance it adds per metre)
     vec4 phase;         // g0, g1, weight of g1; w unused
+    uvec4 texture;      // density texture: xyz texels (x 0: none), w its first texel's index
+    vec4 uvw_scale;     // xyz: texture coordinates per unit of the box's [0, 1]^3
+    vec4 uvw_offset;    // xyz: offset + scroll x time
 };
-BR_STATIC_ASSERT_SIZE(GpuFogVolume, 96);
+BR_STATIC_ASSERT_SIZE(GpuFogVolume, 144);
 
 // View-axis depth of the slice coordinate z01 in [0, 1].
 BR_INLINE float froxel_slice_depth(FroxelConstants k, float z01) {

@@ -5,9 +5,12 @@
 //   GpuFogVolume br_fog_volume(uint index);     index < froxel.counts.y
 //   uint br_volume_bin_count(uint bin);         volumes listed for a bin of columns
 //   uint br_volume_bin_entry(uint bin, uint k); the k-th one's index
+//   float br_density_texel(uint index);         a density texture's texel, 0..1 (fog_volume_body.h)
 //   GpuPointLight br_point_light(uint index);   index < froxel.counts.x
 // and includes shared/froxel.h, shared/height_fog.h, shared/phase.h and shared/host_scene.h
-// (for GpuPointLight) first.
+// (for GpuPointLight) first. It includes shared/fog_volume_body.h.
+
+#include "shared/fog_volume_body.h"
 
 // The media at p: scattering (rgb), monochrome extinction and emission (sigma_a L_e, rgb)
 // summed over the height fog and the fog volumes that contain p, and the phase function's
@@ -21,15 +24,6 @@ struct FroxelMedia {
     vec3 emission;
     vec3 phase;  // g0, g1, weight of g1
 };
-
-bool froxel_volume_contains(GpuFogVolume v, vec3 p) {
-    vec3 d = p - vec3(v.center_shape);
-    if (v.center_shape.w > 0.5f) return dot(d, d) <= v.extent.w * v.extent.w;
-    // Into the box's frame: undo its turn about y.
-    vec3 local = vec3(v.rotation.x * d.x + v.rotation.y * d.z, d.y, -v.rotation.y * d.x + v.rotation.x * d.z);
-    vec3 q = abs(local) - vec3(v.extent);
-    return max(q.x, max(q.y, q.z)) <= 0.0f;
-}
 
 // The bin of froxel columns that holds froxel f's column.
 uint froxel_volume_bin(ivec3 f) {
@@ -64,11 +58,12 @@ FroxelMedia froxel_media_at(vec3 p, ivec3 f, float height_fog_extinction) {
     for (uint k = 0u; k < listed; ++k) {
         GpuFogVolume v = br_fog_volume(br_volume_bin_entry(bin, k));
         if (slice < v.rotation.z || slice > v.rotation.w) continue;
-        if (!froxel_volume_contains(v, p)) continue;
-        vec3 sigma_s = vec3(v.scattering);
+        if (!fog_volume_contains(v, p)) continue;
+        float density = fog_volume_density(v, p);
+        vec3 sigma_s = vec3(v.scattering) * density;
         m.scattering += sigma_s;
-        m.extinction += v.scattering.w;
-        m.emission += vec3(v.emission);
+        m.extinction += v.scattering.w * density;
+        m.emission += vec3(v.emission) * density;
         float w = br_luminance(sigma_s);
         phase_sum += vec3(v.phase) * w;
         phase_weight += w;

@@ -14,6 +14,7 @@ struct FroxelPassResources {
     gpu::Buffer& lights;
     gpu::Buffer& bins;         // culling: per bin (offset, count)
     gpu::Buffer& bin_entries;  // volume indices
+    gpu::Buffer& density;      // the density textures' texels, 4 per word
     gpu::Image& column_depth;  // 2D: farthest depth per column
     gpu::Image& froxel_depth;  // 2D: dilated
     gpu::Image& media;         // this frame's populate output

@@ -89,6 +89,11 @@ shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& v) {
     g.scattering = glm::vec4(v.sigma_s, (t.x + t.y + t.z) / 3.0f);
     g.emission = glm::vec4(v.sigma_a * v.emission, 0.0f);
     g.phase = glm::vec4(v.phase.g0, v.phase.g1, v.phase.w, 0.0f);
+    if (v.density.texture) {
+        g.texture = glm::uvec4(v.density.texture->dims, 0u);
+        g.uvw_scale = glm::vec4(v.density.scale, 0.0f);
+        g.uvw_offset = glm::vec4(v.density.offset, 0.0f);
+    }
     return g;
 }
 
@@ -237,10 +242,56 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
         throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(), k_max_fog_volumes));
     std::vector<shd::GpuFogVolume> gpu;
     gpu.reserve(volumes.size());
+    std::vector<std::shared_ptr<const DensityTexture>> textures;
+    std::vector<std::pair<glm::vec3, glm::vec3>> motion;
+    std::uint64_t texels = 0;
     for (std::size_t i = 0; i < volumes.size(); ++i) {
         validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
         gpu.push_back(make_gpu_fog_volume(volumes[i]));
+        const DensityTextureUse& d = volumes[i].density;
+        motion.push_back({d.offset, d.scroll});
+        if (!d.texture) continue;
+        // Texels in the pool: each distinct texture once, word-aligned.
+        std::uint64_t first = 0;
+        bool found = false;
+        for (const auto& t : textures) {
+            if (t == d.texture) {
+                found = true;
+                break;
+            }
+            first += (t->texels.size() + 3) / 4 * 4;
+        }
+        if (!found) {
+            textures.push_back(d.texture);
+            texels += (d.texture->texels.size() + 3) / 4 * 4;
+            if (texels > SceneLimits::max_density_texels)
+                throw Error(fmt::format("fog volume {}: density_texture: the textures hold more than {} texels in all",
+                                        i, SceneLimits::max_density_texels));
+        }
+        gpu.back().texture = glm::uvec4(d.texture->dims, std::uint32_t(first));
     }
+    if (textures != density_textures_ || !density_buffer_) {
+        std::vector<std::uint32_t> words;
+        words.reserve(std::size_t(texels / 4) + 1);
+        for (const auto& t : textures) {
+            const std::size_t n = (t->texels.size() + 3) / 4;
+            for (std::size_t w = 0; w < n; ++w) {
+                std::uint32_t word = 0;
+                for (std::size_t b = 0; b < 4; ++b) {
+                    const std::size_t k = w * 4 + b;
+                    if (k < t->texels.size()) word |= std::uint32_t(t->texels[k]) << (8 * b);
+                }
+                words.push_back(word);
+            }
+        }
+        if (words.empty()) words.push_back(0);
+        if (!density_buffer_ || density_buffer_.size() < words.size() * 4)
+            density_buffer_ = gpu::Buffer::create(context_, "fog density textures", words.size() * 4,
+                                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+        gpu::upload_buffer(context_, density_buffer_, gpu::as_bytes_of(words));
+        density_textures_ = std::move(textures);
+    }
+    density_motion_ = std::move(motion);
     // Only a real change drops the media history (a VFX system may resubmit the same list).
     if (gpu.size() != volumes_.size() ||
         (!gpu.empty() && std::memcmp(gpu.data(), volumes_.data(), gpu.size() * sizeof(gpu[0])) != 0))
@@ -312,6 +363,8 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     constants_ = make_constants(f);
     // Cull the volumes to the froxels they can touch.
     std::vector<shd::GpuFogVolume> volumes = volumes_;
+    for (std::size_t i = 0; i < volumes.size(); ++i)
+        volumes[i].uvw_offset = glm::vec4(density_motion_[i].first + density_motion_[i].second * frame.time_s, 0.0f);
     const FogVolumeBins bins = bin_fog_volumes(volumes, constants_, frame.camera.view_proj);
     constants_.bins = glm::uvec4(bins.bin_size, bins.bins_x, bins.bins_y, 0u);
     rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));
@@ -357,7 +410,8 @@ void FroxelVolume::record_brute_force(gpu::Recorder& rec, const FroxelFrame& fra
                   {5, frame.depth},
                   {6, frame.color},
                   {7, nullptr, &bin_buffer_},
-                  {8, nullptr, &bin_entry_buffer_}},
+                  {8, nullptr, &bin_entry_buffer_},
+                  {9, nullptr, &density_buffer_}},
                  &push, sizeof(push), p.groups_for({width_, height_, 1}));
 }
 
@@ -367,7 +421,7 @@ void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
     const std::uint32_t history = current_;
     current_ ^= 1u;
     FroxelPassResources r{constants_buffer_, sky_buffer_,      volume_buffer_,  light_buffer_,
-                          bin_buffer_,       bin_entry_buffer_, column_depth_,   froxel_depth_,
+                          bin_buffer_,       bin_entry_buffer_, density_buffer_, column_depth_,   froxel_depth_,
                           media_[current_],  radiance_[current_], media_[history], radiance_[history],
                           phase_,            scatter_,          extinction_,     grid_};
     record_froxel_depth_pass(rec, r, *frame.depth);

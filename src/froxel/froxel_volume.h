@@ -71,6 +71,7 @@ struct FroxelFrame {
     float pre_exposure = 1.0f;      // the host's exposure scale (radiance -> display)
     float previous_pre_exposure = 1.0f;
     std::uint32_t frame_index = 0;  // jitter sequence
+    float time_s = 0.0f;            // scene time: scrolls the density textures
     const shd::SkyConstants* sky = nullptr;  // directional lights, cascades (sky_pass.h)
     gpu::Image* depth = nullptr;      // host R32 reverse-Z depth
     gpu::Image* color = nullptr;      // host RGBA16F colour, read and written
@@ -129,6 +130,11 @@ private:
     HeightFogDesc height_fog_;
     glm::vec3 sky_luminance_, ground_luminance_;
     std::vector<shd::GpuFogVolume> volumes_;
+    // Per volume: its density texture's offset and scroll (uvw_offset = offset + scroll t).
+    std::vector<std::pair<glm::vec3, glm::vec3>> density_motion_;
+    // The density textures' texels, 4 to a word, uploaded when the set of textures changes.
+    std::vector<std::shared_ptr<const DensityTexture>> density_textures_;
+    gpu::Buffer density_buffer_;
     std::vector<shd::GpuPointLight> lights_;
     shd::FroxelConstants constants_{};
 

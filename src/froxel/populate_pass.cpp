@@ -19,7 +19,8 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
                   {8, &r.radiance},
                   {9, &r.phase},
                   {10, nullptr, &r.bins},
-                  {11, nullptr, &r.bin_entries}},
+                  {11, nullptr, &r.bin_entries},
+                  {12, nullptr, &r.density}},
                  nullptr, 0, p.groups_for(r.grid));
 }
 

@@ -147,6 +147,7 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
         f.pre_exposure = io::exposure_scale_from_ev100(s.scene.camera.exposure_ev100);
         f.previous_pre_exposure = f.pre_exposure;
         f.frame_index = frame_index;
+        f.time_s = float(frame_index) / s.scene.camera.fps;
         f.sky = &sky;
         f.depth = &depth;
         f.color = &color;

@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brume/error.h"
+#include "scene/density_texture.h"
 #include "scene/terrain.h"
 
 namespace brume::scene {
@@ -897,10 +898,10 @@ std::string_view volume_shape_name(VolumeShape s) {
     return "?";
 }
 
-void parse_medium_volume(const Obj& o, MediumVolume& m) {
+void parse_medium_volume(const Obj& o, MediumVolume& m, const std::string& base_dir) {
     const Ctx& ctx = o.ctx();
-    const std::vector<std::string_view> common = {"shape",      "center",   "scattering",
-                                                  "absorption", "emission", "phase"};
+    const std::vector<std::string_view> common = {"shape",    "center", "scattering",     "absorption",
+                                                  "emission", "phase",  "density_texture"};
     // Keys of surfaces or of the fog that people reach for: refused with the reason.
     const std::string coefficients =
         "does not apply to a medium volume: give \"scattering\" (sigma_s) and "
@@ -956,6 +957,21 @@ void parse_medium_volume(const Obj& o, MediumVolume& m) {
     o.opt("scattering", m.sigma_s, k_coefficient);
     o.opt("absorption", m.sigma_a, k_coefficient);
     o.opt("emission", m.emission, closed(0.0, k_max_emission));
+    if (const json* t = o.find("density_texture"); t != nullptr && !t->is_null()) {
+        const Obj d(ctx, *t, o.child("density_texture"));
+        d.allow({"file", "slices", "scale", "offset", "scroll"});
+        const std::string file_ptr = d.child("file");
+        m.density.file = read_string(ctx, d.require("file", "a greyscale PNG"), file_ptr);
+        if (m.density.file.empty()) ctx.fail(file_ptr, "must be a non-empty path to a greyscale PNG");
+        d.opt_uint("slices", m.density.slices, 2, SceneLimits::max_density_texture_side);
+        if (!d.has("slices")) ctx.fail(d.child("slices"), "required key is missing: the number of z-slices stacked "
+                                                       "top to bottom in the PNG");
+        d.opt("scale", m.density.scale, closed(-1e6, 1e6));
+        d.opt("offset", m.density.offset, closed(-1e6, 1e6));
+        d.opt("scroll", m.density.scroll, closed(-1e6, 1e6));
+        const std::string resolved = resolve_scene_path(base_dir, m.density.file);
+        m.density.texture = load_density_texture(resolved, m.density.slices, ctx.source + ": " + file_ptr);
+    }
     // The medium emits sigma_a * L_e per metre: L_e where sigma_a is 0 adds nothing, so it
     // is a mistake (emission meant as a coefficient, or the absorption forgotten).
     for (int i = 0; i < 3; ++i) {
@@ -972,7 +988,7 @@ void parse_medium_volume(const Obj& o, MediumVolume& m) {
     if (const json* v = o.find("phase")) parse_phase(Obj(ctx, *v, o.child("phase")), m.phase);
 }
 
-void parse_media(const Obj& o, MediaDesc& media) {
+void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
     const Ctx& ctx = o.ctx();
     o.allow({"height_fog", "volumes"});
     const json* fog = o.find("height_fog");
@@ -988,8 +1004,17 @@ void parse_media(const Obj& o, MediaDesc& media) {
         media.volumes.reserve(volumes->size());
         for (std::size_t i = 0; i < volumes->size(); ++i) {
             MediumVolume m;
-            parse_medium_volume(Obj(ctx, (*volumes)[i], index_pointer(ptr, i)), m);
+            parse_medium_volume(Obj(ctx, (*volumes)[i], index_pointer(ptr, i)), m, base_dir);
             media.volumes.push_back(m);
+        }
+        std::uint64_t texels = 0;
+        for (std::size_t i = 0; i < media.volumes.size(); ++i) {
+            if (!media.volumes[i].density.texture) continue;
+            texels += media.volumes[i].density.texture->texels.size();
+            if (texels > SceneLimits::max_density_texels)
+                ctx.fail(index_pointer(ptr, i) + "/density_texture",
+                         "the density textures hold more than " + std::to_string(SceneLimits::max_density_texels) +
+                             " texels in all (SceneLimits::max_density_texels)");
         }
     }
 }
@@ -1062,7 +1087,7 @@ Scene parse_document(const Ctx& ctx, const json& root, const std::string& base_d
     if (const json* v = o.find("geometry")) {
         parse_geometry(Obj(ctx, *v, "/geometry"), scene.geometry, base_dir);
     }
-    if (const json* v = o.find("media")) parse_media(Obj(ctx, *v, "/media"), scene.media);
+    if (const json* v = o.find("media")) parse_media(Obj(ctx, *v, "/media"), scene.media, base_dir);
     if (const json* v = o.find("quality")) {
         scene.quality = read_enum(ctx, *v, "/quality", "quality",
                                   {std::pair{std::string_view("low"), Quality::low},
@@ -1418,6 +1443,12 @@ std::string write_scene_json(const Scene& scene) {
         j["absorption"] = vec(m.sigma_a);
         j["emission"] = vec(m.emission);
         j["phase"] = phase(m.phase);
+        if (m.density.texture && !m.density.file.empty())
+            j["density_texture"] = {{"file", m.density.file},
+                                    {"slices", m.density.slices},
+                                    {"scale", vec(m.density.scale)},
+                                    {"offset", vec(m.density.offset)},
+                                    {"scroll", vec(m.density.scroll)}};
         volumes.push_back(std::move(j));
     }
 

@@ -53,6 +53,7 @@ struct FroxelCpu {
     SkyConstants sky{};
     std::vector<GpuFogVolume> volumes;   // culled (bin_fog_volumes) for this frame
     froxel::FogVolumeBins bins;
+    std::vector<std::uint8_t> density_texels;  // the pool the volumes' texture.w index
     std::vector<GpuPointLight> lights;
     const std::vector<float>* cascade_texels = nullptr;  // layer-major
     const Volume4* integrated_scatter = nullptr;
@@ -60,6 +61,7 @@ struct FroxelCpu {
 
     GpuFogVolume br_fog_volume(uint i) const { return volumes[i]; }
     uint br_volume_bin_count(uint bin) const { return bins.bins[bin].y; }
+    float br_density_texel(uint i) const { return float(density_texels[i]) * (1.0f / 255.0f); }
     uint br_volume_bin_entry(uint bin, uint k) const { return bins.entries[bins.bins[bin].x + k]; }
     GpuPointLight br_point_light(uint i) const { return lights[i]; }
     float br_cascade_texel(ivec3 t) const {
