@@ -363,8 +363,12 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     constants_ = make_constants(f);
     // Cull the volumes to the froxels they can touch.
     std::vector<shd::GpuFogVolume> volumes = volumes_;
-    for (std::size_t i = 0; i < volumes.size(); ++i)
+    for (std::size_t i = 0; i < volumes.size(); ++i) {
         volumes[i].uvw_offset = glm::vec4(density_motion_[i].first + density_motion_[i].second * frame.time_s, 0.0f);
+        // A scrolling texture changes the media every frame: their history would smear it.
+        if (density_motion_[i].second != glm::vec3(0.0f) && volumes[i].texture.x != 0u) changed_ |= k_volumes_changed;
+    }
+    constants_.exposure.w = float(changed_);
     const FogVolumeBins bins = bin_fog_volumes(volumes, constants_, frame.camera.view_proj);
     constants_.bins = glm::uvec4(bins.bin_size, bins.bins_x, bins.bins_y, 0u);
     rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));

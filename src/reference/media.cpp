@@ -8,9 +8,24 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "shared/froxel.h"
 #include "shared/phase.h"
 
+namespace brume::shd {
+
+// The shared definition of a volume's density texture, on the CPU.
+struct ReferenceDensitySampler {
+    GpuFogVolume volume{};
+    const DensityTexture* t = nullptr;
+    float br_density_texel(uint i) const { return float(t->texels[i]) * (1.0f / 255.0f); }
+#include "shared/fog_volume_body.h"
+};
+
+}  // namespace brume::shd
+
 namespace brume::reference {
+
+using DensitySampler = shd::ReferenceDensitySampler;
 
 double Phase::value(double cos_theta) const {
     if (kind == Kind::rayleigh) return 3.0 / (16.0 * M_PI) * (1.0 + cos_theta * cos_theta);
@@ -95,9 +110,51 @@ Interval HomogeneousVolume::clip(const Ray& ray, double t0, double t1) const {
     return in.empty() ? Interval{} : in;
 }
 
+namespace {
+
+DensitySampler sampler_of(const HomogeneousVolume& h) {
+    DensitySampler s;
+    s.t = h.texture.get();
+    const bool sphere = h.shape == VolumeShape::sphere;
+    s.volume.center_shape = glm::vec4(glm::vec3(h.center), sphere ? 1.0f : 0.0f);
+    s.volume.extent = glm::vec4(glm::vec3(h.half_extents), float(h.radius));
+    s.volume.rotation = glm::vec4(float(h.cos_y), float(h.sin_y), 0.0f, 0.0f);
+    s.volume.texture = glm::uvec4(h.texture->dims, 0u);
+    s.volume.uvw_scale = glm::vec4(h.uvw_scale, 0.0f);
+    s.volume.uvw_offset = glm::vec4(h.uvw_offset, 0.0f);
+    return s;
+}
+
+}  // namespace
+
+double HomogeneousVolume::density(const glm::dvec3& p) const {
+    if (!texture) return 1.0;
+    DensitySampler s = sampler_of(*this);
+    return double(s.fog_volume_density(s.volume, glm::vec3(p)));
+}
+
 double HomogeneousVolume::optical_depth(const Ray& ray, double t0, double t1, int c) const {
     const Interval in = clip(ray, t0, t1);
-    return in.empty() ? 0.0 : (sigma_s[c] + sigma_a[c]) * (in.t1 - in.t0);
+    if (in.empty()) return 0.0;
+    const double sigma_t = sigma_s[c] + sigma_a[c];
+    if (!texture) return sigma_t * (in.t1 - in.t0);
+    // A quarter of the smallest texel, in metres, bounds each Gauss-Legendre piece.
+    DensitySampler s = sampler_of(*this);
+    const glm::dvec3 size = shape == VolumeShape::sphere ? glm::dvec3(2.0 * radius) : 2.0 * half_extents;
+    const glm::dvec3 texel = size / (glm::dvec3(texture->dims) * glm::max(glm::abs(glm::dvec3(uvw_scale)), 1e-6));
+    const double h = 0.25 * std::min({texel.x, texel.y, texel.z});
+    const int pieces = std::max(1, int(std::ceil((in.t1 - in.t0) / h)));
+    static const double x[2] = {0.3399810435848563, 0.8611363115940526};
+    static const double w[2] = {0.6521451548625461, 0.3478548451374538};
+    const double len = (in.t1 - in.t0) / pieces;
+    double sum = 0.0;
+    for (int i = 0; i < pieces; ++i) {
+        const double mid = in.t0 + (i + 0.5) * len;
+        for (int k = 0; k < 2; ++k)
+            for (double sign : {-1.0, 1.0})
+                sum += w[k] * double(s.fog_volume_density(s.volume, glm::vec3(ray.at(mid + sign * 0.5 * len * x[k]))));
+    }
+    return sigma_t * sum * 0.5 * len;
 }
 
 double HomogeneousVolume::majorant(const Ray& ray, double t0, double t1, int c) const {
@@ -106,7 +163,8 @@ double HomogeneousVolume::majorant(const Ray& ray, double t0, double t1, int c) 
 
 MediumPoint HomogeneousVolume::at(const glm::dvec3& p, int c) const {
     if (!contains(p)) return {};
-    return {sigma_s[c], sigma_a[c], sigma_a[c] * emission[c]};
+    const double d = density(p);
+    return {sigma_s[c] * d, sigma_a[c] * d, sigma_a[c] * emission[c] * d};
 }
 
 // ---------------------------------------------------------------------------------------
@@ -318,7 +376,7 @@ const Phase& phase_of(const Medium& m) {
 // ---------------------------------------------------------------------------------------
 // The set
 
-MediaSet MediaSet::from_scene(const Scene& scene) {
+MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
     MediaSet set;
     const auto& fog = scene.media.height_fog;
     if (fog.enabled && fog.density_per_m > 0.0f) {
@@ -349,6 +407,9 @@ MediaSet MediaSet::from_scene(const Scene& scene) {
         h.sigma_a = glm::dvec3(v.sigma_a);
         h.emission = glm::dvec3(v.emission);
         h.phase = hg_phase(v.phase);
+        h.texture = v.density.texture;
+        h.uvw_scale = v.density.scale;
+        h.uvw_offset = v.density.offset + v.density.scroll * float(time_s);
         set.media_.push_back(h);
     }
     if (scene.atmosphere.enabled) {

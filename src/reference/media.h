@@ -46,6 +46,10 @@ struct MediumPoint {
     double sigma_t() const { return sigma_s + sigma_a; }
 };
 
+// A homogeneous medium in a box or sphere, optionally modulated by a density texture
+// (then heterogeneous: its optical depth is integrated numerically, Gauss-Legendre on
+// pieces of a quarter texel, and the texture is sampled by the same definition as the
+// froxel passes', shaders/shared/fog_volume_body.h).
 struct HomogeneousVolume {
     VolumeShape shape = VolumeShape::box;
     glm::dvec3 center{0.0}, half_extents{1.0};
@@ -53,6 +57,9 @@ struct HomogeneousVolume {
     double radius = 1.0;
     glm::dvec3 sigma_s{0.0}, sigma_a{0.0}, emission{0.0};
     Phase phase;
+    std::shared_ptr<const DensityTexture> texture;  // null: uniform
+    glm::vec3 uvw_scale{1.0f}, uvw_offset{0.0f};     // offset + scroll x time
+    double density(const glm::dvec3& p) const;        // 1 without a texture
 
     Interval clip(const Ray& ray, double t0, double t1) const;
     double optical_depth(const Ray& ray, double t0, double t1, int c) const;
@@ -112,7 +119,8 @@ struct Segment {
 class MediaSet {
 public:
     // Throws brume::Error naming any medium of the scene it cannot represent.
-    static MediaSet from_scene(const Scene& scene);
+    // time_s: the scene time (frame / fps) that scrolls density textures.
+    static MediaSet from_scene(const Scene& scene, double time_s = 0.0);
 
     bool empty() const { return media_.empty(); }
     const std::vector<Medium>& media() const { return media_; }
