@@ -164,13 +164,17 @@ struct MediumVolume {
     VolumeShape shape = VolumeShape::box;
     glm::vec3 center{0.0f};
     glm::vec3 half_extents{1.0f};  // box
-    float rotation_y_deg = 0.0f;   // box
+    float rotation_y_deg = 0.0f;   // box: yaw about +Y
+    float rotation_x_deg = 0.0f;   // box: pitch about +X, then...
+    float rotation_z_deg = 0.0f;   // box: ...roll about +Z (world from local = Ry Rx Rz)
     float radius_m = 1.0f;         // sphere
+    float density = 1.0f;          // multiplies sigma_s, sigma_a and the emission
+    float falloff_m = 0.0f;        // the density ramps from 0 at the boundary to full this far in
     glm::vec3 sigma_s{0.0f};       // scattering coefficient (1/m)
     glm::vec3 sigma_a{0.0f};       // absorption coefficient (1/m)
     glm::vec3 emission{0.0f};      // emitted radiance L_e (cd/m^2), weighted by sigma_a
     PhaseDesc phase;
-    DensityTextureUse density;     // optional 3D density texture
+    DensityTextureUse density_texture;  // optional 3D density texture
 };
 
 struct MediaDesc {

@@ -61,16 +61,17 @@ BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 16 * 16 + 32);
 struct GpuFogVolume {
     vec4 center_shape;  // xyz centre (m); w 0 box, 1 sphere
     vec4 extent;        // xyz box half extents (m); w sphere radius (m)
-    vec4 rotation;      // x cos, y sin of the box's turn about y; z, w the first and last
-                        // slice it can touch this frame (culling)
+    vec4 rotation;      // x, y unused; z, w the first and last slice it can touch this
+                        // frame (culling)
     vec4 scattering;    // rgb sigma_s (1/m); w monochrome sigma_t (1/m)
     vec4 emission;      // rgb sigma_a L_e (per metre: the radiance it adds per metre)
     vec4 phase;         // g0, g1, weight of g1; w unused
     uvec4 texture;      // density texture: xyz texels (x 0: none), w its first texel's index
-    vec4 uvw_scale;     // xyz: texture coordinates per unit of the box's [0, 1]^3
+    vec4 uvw_scale;     // xyz: texture coordinates per unit of the box's [0, 1]^3; w falloff (m)
     vec4 uvw_offset;    // xyz: offset + scroll x time
+    vec4 orientation;   // unit quaternion (x, y, z, w): the box's world-from-local rotation
 };
-BR_STATIC_ASSERT_SIZE(GpuFogVolume, 144);
+BR_STATIC_ASSERT_SIZE(GpuFogVolume, 160);
 
 // View-axis depth of the slice coordinate z01 in [0, 1].
 BR_INLINE float froxel_slice_depth(FroxelConstants k, float z01) {

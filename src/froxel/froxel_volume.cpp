@@ -60,7 +60,8 @@ void validate_fog_volume(const MediumVolume& v, const std::string& where) {
         if (!finite3(v.half_extents)) fail("half_extents", "not finite");
         if (!(v.half_extents.x > 0.0f && v.half_extents.y > 0.0f && v.half_extents.z > 0.0f))
             fail("half_extents", "must be positive");
-        if (!std::isfinite(v.rotation_y_deg)) fail("rotation_y", "not finite");
+        if (!std::isfinite(v.rotation_x_deg) || !std::isfinite(v.rotation_y_deg) || !std::isfinite(v.rotation_z_deg))
+            fail("rotation", "not finite");
     } else if (v.shape == VolumeShape::sphere) {
         if (!std::isfinite(v.radius_m) || !(v.radius_m > 0.0f)) fail("radius", "must be positive and finite");
     } else {
@@ -70,6 +71,8 @@ void validate_fog_volume(const MediumVolume& v, const std::string& where) {
         if (!finite3(c)) fail(key, "not finite");
         if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) fail(key, "must not be negative");
     };
+    if (!std::isfinite(v.density) || v.density < 0.0f) fail("density", "must be finite and not negative");
+    if (!std::isfinite(v.falloff_m) || v.falloff_m < 0.0f) fail("falloff", "must be finite and not negative");
     coefficient(v.sigma_s, "scattering");
     coefficient(v.sigma_a, "absorption");
     coefficient(v.emission, "emission");
@@ -78,21 +81,31 @@ void validate_fog_volume(const MediumVolume& v, const std::string& where) {
     if (!(v.phase.w >= 0.0f && v.phase.w <= 1.0f)) fail("phase", "the lobe weight must lie in [0, 1]");
 }
 
+glm::quat fog_volume_orientation(const MediumVolume& v) {
+    if (v.shape != VolumeShape::box) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+    return glm::angleAxis(glm::radians(v.rotation_y_deg), glm::vec3(0.0f, 1.0f, 0.0f)) *
+           glm::angleAxis(glm::radians(v.rotation_x_deg), glm::vec3(1.0f, 0.0f, 0.0f)) *
+           glm::angleAxis(glm::radians(v.rotation_z_deg), glm::vec3(0.0f, 0.0f, 1.0f));
+}
+
 shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& v) {
     shd::GpuFogVolume g{};
     const bool sphere = v.shape == VolumeShape::sphere;
     g.center_shape = glm::vec4(v.center, sphere ? 1.0f : 0.0f);
     g.extent = glm::vec4(v.half_extents, v.radius_m);
-    const float a = glm::radians(v.rotation_y_deg);
-    g.rotation = glm::vec4(std::cos(a), std::sin(a), 0.0f, 0.0f);
-    const glm::vec3 t = v.sigma_s + v.sigma_a;
-    g.scattering = glm::vec4(v.sigma_s, (t.x + t.y + t.z) / 3.0f);
-    g.emission = glm::vec4(v.sigma_a * v.emission, 0.0f);
+    g.rotation = glm::vec4(0.0f);
+    const glm::quat q = fog_volume_orientation(v);
+    g.orientation = glm::vec4(q.x, q.y, q.z, q.w);
+    // The density multiplier scales every coefficient (and so the emission sigma_a L_e).
+    const glm::vec3 t = (v.sigma_s + v.sigma_a) * v.density;
+    g.scattering = glm::vec4(v.sigma_s * v.density, (t.x + t.y + t.z) / 3.0f);
+    g.emission = glm::vec4(v.sigma_a * v.density * v.emission, 0.0f);
+    g.uvw_scale = glm::vec4(1.0f, 1.0f, 1.0f, v.falloff_m);
     g.phase = glm::vec4(v.phase.g0, v.phase.g1, v.phase.w, 0.0f);
-    if (v.density.texture) {
-        g.texture = glm::uvec4(v.density.texture->dims, 0u);
-        g.uvw_scale = glm::vec4(v.density.scale, 0.0f);
-        g.uvw_offset = glm::vec4(v.density.offset, 0.0f);
+    if (v.density_texture.texture) {
+        g.texture = glm::uvec4(v.density_texture.texture->dims, 0u);
+        g.uvw_scale = glm::vec4(v.density_texture.scale, v.falloff_m);
+        g.uvw_offset = glm::vec4(v.density_texture.offset, 0.0f);
     }
     return g;
 }
@@ -248,7 +261,7 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
     for (std::size_t i = 0; i < volumes.size(); ++i) {
         validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
         gpu.push_back(make_gpu_fog_volume(volumes[i]));
-        const DensityTextureUse& d = volumes[i].density;
+        const DensityTextureUse& d = volumes[i].density_texture;
         motion.push_back({d.offset, d.scroll});
         if (!d.texture) continue;
         // Texels in the pool: each distinct texture once, word-aligned.

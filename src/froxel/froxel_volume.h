@@ -25,6 +25,8 @@
 #include "shared/host_scene.h"
 #include "shared/sky_pass.h"
 
+#include <glm/gtc/quaternion.hpp>
+
 namespace brume::froxel {
 
 // What a quality preset changes: the froxel size and the slice count, never code paths.
@@ -58,6 +60,10 @@ FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd
 // throws brume::Error naming `where` (e.g. "fog volume 3") and the field when a size is not
 // positive, a coordinate, coefficient or emission not finite or a coefficient negative.
 void validate_fog_volume(const MediumVolume& volume, const std::string& where);
+
+// A box's world-from-local rotation: yaw about +Y, then pitch about +X, then roll about +Z
+// (R = Ry Rx Rz); identity for spheres.
+glm::quat fog_volume_orientation(const MediumVolume& volume);
 
 // The injected volume in the GPU's layout (monochrome extinction: the mean of sigma_s +
 // sigma_a over R, G, B).

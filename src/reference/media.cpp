@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "froxel/froxel_volume.h"
 #include "shared/froxel.h"
 #include "shared/phase.h"
 
@@ -16,8 +17,8 @@ namespace brume::shd {
 // The shared definition of a volume's density texture, on the CPU.
 struct ReferenceDensitySampler {
     GpuFogVolume volume{};
-    const DensityTexture* t = nullptr;
-    float br_density_texel(uint i) const { return float(t->texels[i]) * (1.0f / 255.0f); }
+    const DensityTexture* texels = nullptr;
+    float br_density_texel(uint i) const { return float(texels->texels[i]) * (1.0f / 255.0f); }
 #include "shared/fog_volume_body.h"
 };
 
@@ -64,10 +65,9 @@ namespace {
 
 // Ray in the box's frame (rotation about +Y by -angle, then translated).
 Ray to_box_frame(const HomogeneousVolume& v, const Ray& ray) {
-    auto rot = [&](const glm::dvec3& q) {
-        return glm::dvec3(v.cos_y * q.x - v.sin_y * q.z, q.y, v.sin_y * q.x + v.cos_y * q.z);
-    };
-    return {rot(ray.o - v.center), rot(ray.d)};
+    // Local from world: the inverse (conjugate) of the box's orientation.
+    const glm::dquat inv = glm::conjugate(v.orientation);
+    return {inv * (ray.o - v.center), inv * ray.d};
 }
 
 }  // namespace
@@ -114,13 +114,14 @@ namespace {
 
 DensitySampler sampler_of(const HomogeneousVolume& h) {
     DensitySampler s;
-    s.t = h.texture.get();
+    s.texels = h.texture.get();
     const bool sphere = h.shape == VolumeShape::sphere;
     s.volume.center_shape = glm::vec4(glm::vec3(h.center), sphere ? 1.0f : 0.0f);
     s.volume.extent = glm::vec4(glm::vec3(h.half_extents), float(h.radius));
-    s.volume.rotation = glm::vec4(float(h.cos_y), float(h.sin_y), 0.0f, 0.0f);
-    s.volume.texture = glm::uvec4(h.texture->dims, 0u);
-    s.volume.uvw_scale = glm::vec4(h.uvw_scale, 0.0f);
+    s.volume.orientation = glm::vec4(float(h.orientation.x), float(h.orientation.y), float(h.orientation.z),
+                                     float(h.orientation.w));
+    s.volume.texture = glm::uvec4(h.texture ? h.texture->dims : glm::uvec3(0), 0u);
+    s.volume.uvw_scale = glm::vec4(h.uvw_scale, float(h.falloff));
     s.volume.uvw_offset = glm::vec4(h.uvw_offset, 0.0f);
     return s;
 }
@@ -128,7 +129,7 @@ DensitySampler sampler_of(const HomogeneousVolume& h) {
 }  // namespace
 
 double HomogeneousVolume::density(const glm::dvec3& p) const {
-    if (!texture) return 1.0;
+    if (!heterogeneous()) return 1.0;
     DensitySampler s = sampler_of(*this);
     return double(s.fog_volume_density(s.volume, glm::vec3(p)));
 }
@@ -137,12 +138,16 @@ double HomogeneousVolume::optical_depth(const Ray& ray, double t0, double t1, in
     const Interval in = clip(ray, t0, t1);
     if (in.empty()) return 0.0;
     const double sigma_t = sigma_s[c] + sigma_a[c];
-    if (!texture) return sigma_t * (in.t1 - in.t0);
-    // A quarter of the smallest texel, in metres, bounds each Gauss-Legendre piece.
+    if (!heterogeneous()) return sigma_t * (in.t1 - in.t0);
     DensitySampler s = sampler_of(*this);
     const glm::dvec3 size = shape == VolumeShape::sphere ? glm::dvec3(2.0 * radius) : 2.0 * half_extents;
-    const glm::dvec3 texel = size / (glm::dvec3(texture->dims) * glm::max(glm::abs(glm::dvec3(uvw_scale)), 1e-6));
-    const double h = 0.25 * std::min({texel.x, texel.y, texel.z});
+    // A quarter of a texel (and of the falloff's ramp) bounds each Gauss-Legendre piece.
+    double h = falloff > 0.0 ? 0.25 * falloff : k_inf;
+    if (texture) {
+        const glm::dvec3 texel =
+            size / (glm::dvec3(texture->dims) * glm::max(glm::abs(glm::dvec3(uvw_scale)), 1e-6));
+        h = std::min(h, 0.25 * std::min({texel.x, texel.y, texel.z}));
+    }
     const int pieces = std::max(1, int(std::ceil((in.t1 - in.t0) / h)));
     static const double x[2] = {0.3399810435848563, 0.8611363115940526};
     static const double w[2] = {0.6521451548625461, 0.3478548451374538};
@@ -399,17 +404,17 @@ MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
         }
         h.center = glm::dvec3(v.center);
         h.half_extents = glm::dvec3(v.half_extents);
-        const double angle = glm::radians(static_cast<double>(v.rotation_y_deg));
-        h.cos_y = std::cos(angle);
-        h.sin_y = std::sin(angle);
+        const glm::quat q = froxel::fog_volume_orientation(v);
+        h.orientation = glm::dquat(q.w, q.x, q.y, q.z);
+        h.falloff = v.falloff_m;
         h.radius = v.radius_m;
-        h.sigma_s = glm::dvec3(v.sigma_s);
-        h.sigma_a = glm::dvec3(v.sigma_a);
+        h.sigma_s = glm::dvec3(v.sigma_s) * double(v.density);
+        h.sigma_a = glm::dvec3(v.sigma_a) * double(v.density);
         h.emission = glm::dvec3(v.emission);
         h.phase = hg_phase(v.phase);
-        h.texture = v.density.texture;
-        h.uvw_scale = v.density.scale;
-        h.uvw_offset = v.density.offset + v.density.scroll * float(time_s);
+        h.texture = v.density_texture.texture;
+        h.uvw_scale = v.density_texture.scale;
+        h.uvw_offset = v.density_texture.offset + v.density_texture.scroll * float(time_s);
         set.media_.push_back(h);
     }
     if (scene.atmosphere.enabled) {

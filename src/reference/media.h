@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "brume/scene.h"
 
@@ -53,13 +54,15 @@ struct MediumPoint {
 struct HomogeneousVolume {
     VolumeShape shape = VolumeShape::box;
     glm::dvec3 center{0.0}, half_extents{1.0};
-    double cos_y = 1.0, sin_y = 0.0;  // box rotation about +Y
+    glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // box: world from local
     double radius = 1.0;
+    double falloff = 0.0;  // m: the density ramps up from the boundary over this
     glm::dvec3 sigma_s{0.0}, sigma_a{0.0}, emission{0.0};
     Phase phase;
     std::shared_ptr<const DensityTexture> texture;  // null: uniform
     glm::vec3 uvw_scale{1.0f}, uvw_offset{0.0f};     // offset + scroll x time
-    double density(const glm::dvec3& p) const;        // 1 without a texture
+    double density(const glm::dvec3& p) const;        // 1 without a texture or falloff
+    bool heterogeneous() const { return texture || falloff > 0.0; }
 
     Interval clip(const Ray& ray, double t0, double t1) const;
     double optical_depth(const Ray& ray, double t0, double t1, int c) const;

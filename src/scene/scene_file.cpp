@@ -900,21 +900,20 @@ std::string_view volume_shape_name(VolumeShape s) {
 
 void parse_medium_volume(const Obj& o, MediumVolume& m, const std::string& base_dir) {
     const Ctx& ctx = o.ctx();
-    const std::vector<std::string_view> common = {"shape",    "center", "scattering",     "absorption",
-                                                  "emission", "phase",  "density_texture"};
+    const std::vector<std::string_view> common = {"shape", "center",  "scattering", "absorption",     "emission",
+                                                  "phase", "density", "falloff",    "density_texture"};
     // Keys of surfaces or of the fog that people reach for: refused with the reason.
     const std::string coefficients =
         "does not apply to a medium volume: give \"scattering\" (sigma_s) and "
         "\"absorption\" (sigma_a) in 1/m";
     std::vector<std::pair<std::string_view, std::string>> misplaced = {
         {"albedo", coefficients + "; its albedo is scattering / (scattering + absorption)"},
-        {"density", coefficients + " (\"density\" is a key of /media/height_fog)"},
         {"op", "does not apply to a medium volume: overlapping media add their coefficients"},
     };
     std::vector<std::string_view> allowed = common;
     // A misspelt "shape" is reported as the typo, not as missing.
     if (!o.has("shape")) {
-        allowed.insert(allowed.end(), {"half_extents", "rotation_y", "radius"});
+        allowed.insert(allowed.end(), {"half_extents", "rotation_y", "rotation", "radius"});
         o.allow(allowed, misplaced);
         allowed = common;
     }
@@ -929,13 +928,14 @@ void parse_medium_volume(const Obj& o, MediumVolume& m, const std::string& base_
     };
     switch (m.shape) {
         case VolumeShape::box:
-            allowed.insert(allowed.end(), {"half_extents", "rotation_y"});
+            allowed.insert(allowed.end(), {"half_extents", "rotation_y", "rotation"});
             misplaced.push_back(not_for("radius", "sphere"));
             break;
         case VolumeShape::sphere:
             allowed.push_back("radius");
             misplaced.push_back(not_for("half_extents", "box"));
             misplaced.push_back(not_for("rotation_y", "box"));
+            misplaced.push_back(not_for("rotation", "box"));
             break;
     }
     o.allow(allowed, misplaced);
@@ -943,12 +943,24 @@ void parse_medium_volume(const Obj& o, MediumVolume& m, const std::string& base_
     switch (m.shape) {
         case VolumeShape::box:
             m.half_extents = o.req_vec3("half_extents", k_size);
+            if (o.has("rotation") && o.has("rotation_y"))
+                ctx.fail(o.child("rotation_y"), "give either \"rotation\" ([x, y, z] degrees) or \"rotation_y\", "
+                                                 "not both");
             o.opt("rotation_y", m.rotation_y_deg, k_rotation);
+            if (o.has("rotation")) {
+                glm::vec3 r(0.0f);
+                o.opt("rotation", r, k_rotation);
+                m.rotation_x_deg = r.x;
+                m.rotation_y_deg = r.y;
+                m.rotation_z_deg = r.z;
+            }
             break;
         case VolumeShape::sphere:
             m.radius_m = o.req_float("radius", k_size);
             break;
     }
+    o.opt("density", m.density, closed(0.0, 1000.0));
+    o.opt("falloff", m.falloff_m, closed(0.0, k_max_coord));
     if (!o.has("scattering") && !o.has("absorption")) {
         ctx.fail(o.child("scattering"),
                  "required key is missing: a medium volume needs \"scattering\" and/or "
@@ -961,16 +973,16 @@ void parse_medium_volume(const Obj& o, MediumVolume& m, const std::string& base_
         const Obj d(ctx, *t, o.child("density_texture"));
         d.allow({"file", "slices", "scale", "offset", "scroll"});
         const std::string file_ptr = d.child("file");
-        m.density.file = read_string(ctx, d.require("file", "a greyscale PNG"), file_ptr);
-        if (m.density.file.empty()) ctx.fail(file_ptr, "must be a non-empty path to a greyscale PNG");
-        d.opt_uint("slices", m.density.slices, 2, SceneLimits::max_density_texture_side);
+        m.density_texture.file = read_string(ctx, d.require("file", "a greyscale PNG"), file_ptr);
+        if (m.density_texture.file.empty()) ctx.fail(file_ptr, "must be a non-empty path to a greyscale PNG");
+        d.opt_uint("slices", m.density_texture.slices, 2, SceneLimits::max_density_texture_side);
         if (!d.has("slices")) ctx.fail(d.child("slices"), "required key is missing: the number of z-slices stacked "
                                                        "top to bottom in the PNG");
-        d.opt("scale", m.density.scale, closed(-1e6, 1e6));
-        d.opt("offset", m.density.offset, closed(-1e6, 1e6));
-        d.opt("scroll", m.density.scroll, closed(-1e6, 1e6));
-        const std::string resolved = resolve_scene_path(base_dir, m.density.file);
-        m.density.texture = load_density_texture(resolved, m.density.slices, ctx.source + ": " + file_ptr);
+        d.opt("scale", m.density_texture.scale, closed(-1e6, 1e6));
+        d.opt("offset", m.density_texture.offset, closed(-1e6, 1e6));
+        d.opt("scroll", m.density_texture.scroll, closed(-1e6, 1e6));
+        const std::string resolved = resolve_scene_path(base_dir, m.density_texture.file);
+        m.density_texture.texture = load_density_texture(resolved, m.density_texture.slices, ctx.source + ": " + file_ptr);
     }
     // The medium emits sigma_a * L_e per metre: L_e where sigma_a is 0 adds nothing, so it
     // is a mistake (emission meant as a coefficient, or the absorption forgotten).
@@ -1009,8 +1021,8 @@ void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
         }
         std::uint64_t texels = 0;
         for (std::size_t i = 0; i < media.volumes.size(); ++i) {
-            if (!media.volumes[i].density.texture) continue;
-            texels += media.volumes[i].density.texture->texels.size();
+            if (!media.volumes[i].density_texture.texture) continue;
+            texels += media.volumes[i].density_texture.texture->texels.size();
             if (texels > SceneLimits::max_density_texels)
                 ctx.fail(index_pointer(ptr, i) + "/density_texture",
                          "the density textures hold more than " + std::to_string(SceneLimits::max_density_texels) +
@@ -1433,22 +1445,27 @@ std::string write_scene_json(const Scene& scene) {
         switch (m.shape) {
             case VolumeShape::box:
                 j["half_extents"] = vec(m.half_extents);
-                j["rotation_y"] = shortest(m.rotation_y_deg);
+                if (m.rotation_x_deg != 0.0f || m.rotation_z_deg != 0.0f)
+                    j["rotation"] = vec(glm::vec3(m.rotation_x_deg, m.rotation_y_deg, m.rotation_z_deg));
+                else
+                    j["rotation_y"] = shortest(m.rotation_y_deg);
                 break;
             case VolumeShape::sphere:
                 j["radius"] = shortest(m.radius_m);
                 break;
         }
+        j["density"] = shortest(m.density);
+        j["falloff"] = shortest(m.falloff_m);
         j["scattering"] = vec(m.sigma_s);
         j["absorption"] = vec(m.sigma_a);
         j["emission"] = vec(m.emission);
         j["phase"] = phase(m.phase);
-        if (m.density.texture && !m.density.file.empty())
-            j["density_texture"] = {{"file", m.density.file},
-                                    {"slices", m.density.slices},
-                                    {"scale", vec(m.density.scale)},
-                                    {"offset", vec(m.density.offset)},
-                                    {"scroll", vec(m.density.scroll)}};
+        if (m.density_texture.texture && !m.density_texture.file.empty())
+            j["density_texture"] = {{"file", m.density_texture.file},
+                                    {"slices", m.density_texture.slices},
+                                    {"scale", vec(m.density_texture.scale)},
+                                    {"offset", vec(m.density_texture.offset)},
+                                    {"scroll", vec(m.density_texture.scroll)}};
         volumes.push_back(std::move(j));
     }
 

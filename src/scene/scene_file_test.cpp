@@ -1517,3 +1517,48 @@ TEST(SceneFile, ErrorsDoNotLeakOtherExceptionTypes) {
 
 }  // namespace
 }  // namespace brume::scene
+
+namespace brume::scene {
+namespace {
+
+// The injected volumes' full transform and shaping: rotation about x, y, z, a density
+// multiplier, a falloff; written back and read again unchanged; "rotation" and
+// "rotation_y" together are refused.
+TEST(SceneFileVolumes, RotationDensityAndFalloff) {
+    const std::string text = R"({"brume_scene": 1, "media": {"volumes": [
+        {"shape": "box", "center": [0, 1, -5], "half_extents": [1, 2, 3], "rotation": [10, 20, 30],
+         "density": 2.5, "falloff": 0.5, "scattering": [0.1, 0.1, 0.1]}]}})";
+    const Scene s = parse_scene(text, "<volumes>", "");
+    const MediumVolume& v = s.media.volumes.at(0);
+    EXPECT_EQ(v.rotation_x_deg, 10.0f);
+    EXPECT_EQ(v.rotation_y_deg, 20.0f);
+    EXPECT_EQ(v.rotation_z_deg, 30.0f);
+    EXPECT_EQ(v.density, 2.5f);
+    EXPECT_EQ(v.falloff_m, 0.5f);
+    const Scene again = parse_scene(write_scene_json(s), "<again>", "");
+    const MediumVolume& w = again.media.volumes.at(0);
+    EXPECT_EQ(w.rotation_x_deg, 10.0f);
+    EXPECT_EQ(w.rotation_z_deg, 30.0f);
+    EXPECT_EQ(w.density, 2.5f);
+    EXPECT_EQ(w.falloff_m, 0.5f);
+    const std::string both = R"({"brume_scene": 1, "media": {"volumes": [
+        {"shape": "box", "center": [0, 1, -5], "half_extents": [1, 2, 3], "rotation": [10, 20, 30],
+         "rotation_y": 5, "scattering": [0.1, 0.1, 0.1]}]}})";
+    try {
+        (void)parse_scene(both, "<both>", "");
+        ADD_FAILURE() << "accepted rotation and rotation_y together";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("/media/volumes/0/rotation_y"), std::string::npos) << e.what();
+    }
+    const std::string negative = R"({"brume_scene": 1, "media": {"volumes": [
+        {"shape": "sphere", "center": [0, 1, -5], "radius": 1, "falloff": -1, "scattering": [0.1, 0.1, 0.1]}]}})";
+    try {
+        (void)parse_scene(negative, "<negative>", "");
+        ADD_FAILURE() << "accepted a negative falloff";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("/media/volumes/0/falloff"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace brume::scene

@@ -71,8 +71,8 @@ TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
         std::ofstream(dir.path() / "scene.json") << scene_json("blobs.png", 8);
     }
     const Scene scene = scene::load_scene_file((dir.path() / "scene.json").string());
-    ASSERT_TRUE(scene.media.volumes[0].density.texture);
-    EXPECT_EQ(scene.media.volumes[0].density.texture->dims, glm::uvec3(16, 16, 8));
+    ASSERT_TRUE(scene.media.volumes[0].density_texture.texture);
+    EXPECT_EQ(scene.media.volumes[0].density_texture.texture->dims, glm::uvec3(16, 16, 8));
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
     for (std::uint32_t f = 0; f < 16; ++f)
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });

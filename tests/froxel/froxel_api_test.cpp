@@ -44,7 +44,10 @@ TEST_F(FroxelApi, InvalidFogVolumesAreRefusedByIndexAndField) {
         {"half_extents", [](MediumVolume& v) { v.half_extents.y = 0.0f; }},
         {"half_extents", [](MediumVolume& v) { v.half_extents.x = -2.0f; }},
         {"center", [](MediumVolume& v) { v.center.z = NAN; }},
-        {"rotation_y", [](MediumVolume& v) { v.rotation_y_deg = INFINITY; }},
+        {"rotation", [](MediumVolume& v) { v.rotation_y_deg = INFINITY; }},
+        {"rotation", [](MediumVolume& v) { v.rotation_x_deg = NAN; }},
+        {"density", [](MediumVolume& v) { v.density = -1.0f; }},
+        {"falloff", [](MediumVolume& v) { v.falloff_m = NAN; }},
         {"radius", [](MediumVolume& v) {
              v.shape = VolumeShape::sphere;
              v.radius_m = 0.0f;
@@ -102,6 +105,8 @@ TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
         v.center = {-40.0f + 80.0f * next(), -5.0f + 15.0f * next(), 10.0f - 70.0f * next()};
         v.half_extents = {0.2f + 4.0f * next(), 0.2f + 4.0f * next(), 0.2f + 4.0f * next()};
         v.rotation_y_deg = 360.0f * next();
+        v.rotation_x_deg = 90.0f * next();
+        v.rotation_z_deg = 90.0f * next();
         v.radius_m = 0.2f + 5.0f * next();
         v.sigma_s = glm::vec3(0.1f);
         s.media.volumes.push_back(v);
@@ -130,8 +135,8 @@ TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
                         if (v.center_shape.w > 0.5f) {
                             inside = glm::dot(d, d) <= v.extent.w * v.extent.w;
                         } else {
-                            const glm::vec3 local(v.rotation.x * d.x + v.rotation.y * d.z, d.y,
-                                                  -v.rotation.y * d.x + v.rotation.x * d.z);
+                            const glm::quat q(v.orientation.w, v.orientation.x, v.orientation.y, v.orientation.z);
+                            const glm::vec3 local = glm::conjugate(q) * d;
                             inside = glm::all(glm::lessThanEqual(glm::abs(local), glm::vec3(v.extent)));
                         }
                         if (!inside) continue;

@@ -111,6 +111,26 @@ Scene camera_inside_volume() {
     return s;
 }
 
+// A box turned about all three axes with soft edges (1.5 m falloff) and twice its
+// coefficients, glowing a little, lit by the ambient.
+Scene rotated_soft_box() {
+    Scene s = base_scene();
+    MediumVolume box;
+    box.center = {0.0f, 2.0f, -8.0f};
+    box.half_extents = {3.0f, 2.0f, 2.5f};
+    box.rotation_x_deg = 25.0f;
+    box.rotation_y_deg = 40.0f;
+    box.rotation_z_deg = -15.0f;
+    box.density = 2.0f;
+    box.falloff_m = 1.5f;
+    box.sigma_s = glm::vec3(0.15f);
+    box.sigma_a = glm::vec3(0.05f);
+    box.emission = {20.0f, 30.0f, 40.0f};
+    s.media.volumes = {box};
+    s.sky_luminance = glm::vec3(10.0f, 12.0f, 15.0f);
+    return s;
+}
+
 // A sunlit valley: height fog between two ridges, the sun low behind one of them, so that
 // its shadow crosses the fog (the cascades), the ambient above.
 Scene sunlit_valley() {
@@ -206,12 +226,16 @@ TEST_P(FroxelVsReference, MatchesTheSingleScatteringReference) {
 //   sunlit valley (height fog, the sun's shadow of a ridge across it): the cascades' PCF
 //     against exact shadow rays at the shadow's edges, the ambient's closed-form hemisphere
 //     share: light 0.953 [0.88-1.05], PSNR 33.9 dB [31], mean 5.8% [8%], p99 0.20 [0.27].
+//   a box turned about x, y and z with a 1.5 m falloff and a density of 2 (the reference
+//     integrates its ramped density numerically): light 0.993 [0.95-1.05], PSNR 31.9 dB
+//     [29], mean 4.2% [6%], p99 0.57 [0.8] (at its edges).
 INSTANTIATE_TEST_SUITE_P(
     Fog, FroxelVsReference,
     ::testing::Values(FogCase{"point_light_in_fog", point_light_in_fog, 27.0, 0.16, 0.8, 1.05, 1.4},
                       FogCase{"emissive_sphere", emissive_sphere, 17.0, 0.8, 15.0, 0.95, 1.08},
                       FogCase{"camera_inside_volume", camera_inside_volume, 36.0, 0.035, 0.25, 0.95, 1.06},
-                      FogCase{"sunlit_valley", sunlit_valley, 31.0, 0.08, 0.27, 0.88, 1.05}),
+                      FogCase{"sunlit_valley", sunlit_valley, 31.0, 0.08, 0.27, 0.88, 1.05},
+                      FogCase{"rotated_soft_box", rotated_soft_box, 29.0, 0.06, 0.8, 0.95, 1.05}),
     [](const ::testing::TestParamInfo<FogCase>& param) { return std::string(param.param.name); });
 
 // The brute-force per-pixel march (the benchmarks' yardstick) on the same scene as the
