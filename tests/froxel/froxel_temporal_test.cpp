@@ -8,7 +8,9 @@
 
 #include "brume/host_scene.h"
 #include "host/host_state.h"
+#include "compare/image_compare.h"
 #include "io/gpu_readback.h"
+#include "reference/reference_renderer.h"
 #include "support/gpu_fixture.h"
 
 namespace brume {
@@ -130,6 +132,48 @@ TEST_F(FroxelTemporal, AMovingLightLeavesNoTrail) {
     const double diff = mean_rel_change(a, b);
     std::printf("12 frames after the move: mean difference %.2e\n", diff);
     EXPECT_LT(diff, 0.01);
+}
+
+// A camera that moves (sideways and forwards, 0.3 m and 2 degrees a frame past the lamp
+// and the box): each frame against the reference of that frame. The history is
+// reprojected with the previous camera: a trail (history left where the view no longer is)
+// would make the moving camera's frames much worse than frames rendered without any history
+// at the same poses. Measured mean relative error over frames 4..11: 4.75% with history,
+// 4.47% without (the froxel approximations and the reference's 16-spp noise); the 6% more
+// is the bilinear resampling of the reprojected history, which blurs it a little each frame.
+// At most 10% more allowed.
+TEST_F(FroxelTemporal, AMovingCameraLeavesNoTrail) {
+    Scene s = lamp_fog_scene();
+    s.output = {96, 54, 1};
+    for (int k = 0; k < 2; ++k) {
+        CameraKey key;
+        key.time_s = double(k) * 12.0 / 30.0;
+        key.position = glm::vec3(-1.8f + 3.6f * float(k), 2.0f, 8.0f - 1.2f * float(k));
+        key.target = key.position + glm::vec3(std::sin(glm::radians(-12.0f + 24.0f * float(k))), 0.0f,
+                                              -std::cos(glm::radians(-12.0f + 24.0f * float(k))));
+        key.fov_y_deg = 40.0f;
+        s.camera.path.push_back(key);
+    }
+    HostScene moving(ctx(), s, s.output.width, s.output.height);
+    HostScene fresh(ctx(), s, s.output.width, s.output.height);
+    double with_history = 0.0, without = 0.0;
+    for (std::uint32_t f = 0; f < 12; ++f) {
+        test::submit_and_wait([&](VkCommandBuffer cmd) { moving.record_frame(cmd, f, nullptr); });
+        if (f < 4) continue;
+        fresh.reset_history();
+        test::submit_and_wait([&](VkCommandBuffer cmd) { fresh.record_frame(cmd, f, nullptr); });
+        reference::Options o;
+        o.spp = 16;
+        o.frame = f;
+        const reference::Result ref = reference::render(s, o);
+        with_history += compare::compare_images(io::read_image_rgba(ctx(), moving.color()), ref.radiance, {})
+                            .mean_rel_error;
+        without +=
+            compare::compare_images(io::read_image_rgba(ctx(), fresh.color()), ref.radiance, {}).mean_rel_error;
+    }
+    std::printf("mean relative error against the reference, moving camera: with history %.4f, without %.4f\n",
+                with_history / 8.0, without / 8.0);
+    EXPECT_LT(with_history, 1.10 * without);
 }
 
 // A cut (the host says so): the frame after it must be exactly a first frame.
