@@ -58,12 +58,12 @@ class DensityTextures : public test::GpuTest {};
 // Lit by the ambient alone (the froxel path does not yet dim lights through fog volumes:
 // under a sun this dense box would be 1.8x too bright, the volumetric shadow volume's
 // job). The texture has 16 texels across a 6 m box, about one froxel column each here.
-// Measured: light added 1.083 of the reference's, PSNR 26.0 dB, mean relative error 10.5%;
-// the brute-force march of the same media against the same reference gives 1.001, 27.0 dB
-// and 6.0%: the texture's definition agrees, the reference's noise at 8 spp is much of
-// the per-pixel error, and the froxels' averaging of the blobs' extinction over each
-// froxel (the mean of exp above the exp of the mean) adds the 8% of light. Allowed:
-// [1.0, 1.15], 24 dB, 14%.
+// Measured after 16 jittered frames: light added 1.061 of the reference's, PSNR 27.5 dB,
+// mean relative error 9.0%; the brute-force march of the same media against the same
+// reference gives 1.001, 27.0 dB and 6.0%: the texture's definition agrees, the
+// reference's noise at 8 spp is much of the per-pixel error, and the froxels' averaging of
+// the blobs' extinction over each froxel (the mean of exp above the exp of the mean) adds
+// the 6% of light. Allowed: [1.0, 1.12], 25 dB, 12%.
 TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
     test::TempDir dir("density");
     write_blobs_png(dir.path() / "blobs.png");
@@ -75,7 +75,7 @@ TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
     EXPECT_EQ(scene.media.volumes[0].density_texture.texture->dims, glm::uvec3(16, 16, 8));
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
     for (std::uint32_t f = 0; f < 16; ++f)
-        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
+        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, f, nullptr); });
     const io::ImageRGBA32F gpu = io::read_image_rgba(ctx(), host.color());
     reference::Options o;
     o.spp = 8;
@@ -96,10 +96,10 @@ TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
     const std::string summary = compare::format_compare_summary(c);
     std::printf("density texture (reference %.1f s), light added %.3f:\n%s", ref.seconds, added_gpu / added_ref,
                 summary.c_str());
-    EXPECT_GT(c.psnr_db, 24.0) << summary;
-    EXPECT_LT(c.mean_rel_error, 0.14) << summary;
+    EXPECT_GT(c.psnr_db, 25.0) << summary;
+    EXPECT_LT(c.mean_rel_error, 0.12) << summary;
     EXPECT_GT(added_gpu / added_ref, 1.0);
-    EXPECT_LT(added_gpu / added_ref, 1.15);
+    EXPECT_LT(added_gpu / added_ref, 1.12);
 }
 
 // Bad textures are refused with the file, the JSON pointer and the reason.
