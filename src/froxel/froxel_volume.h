@@ -94,7 +94,8 @@ public:
 
     // Replaces the injected fog volumes from the next recorded frame on (a VFX system's
     // per-frame list). Validated first (nothing changes on error): at most
-    // k_max_fog_volumes, each as validate_fog_volume.
+    // k_max_fog_volumes, each as validate_fog_volume. When the set of density textures
+    // changes they are uploaded at once (a blocking transfer: call between frames).
     void set_fog_volumes(std::span<const MediumVolume> volumes);
     void set_point_lights(std::span<const shd::GpuPointLight> lights);
 
