@@ -110,25 +110,20 @@ shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& v) {
     return g;
 }
 
-FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
-                              const glm::mat4& view_proj) {
+void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
+                     const glm::mat4& view_proj, FogVolumeBins& b) {
     const glm::vec3 cam(k.camera_position), forward(k.camera_forward);
     const float near = k.camera_position.w, D = float(k.grid.z);
-    const glm::uvec2 columns(k.grid.x, k.grid.y);
-    // Each volume's column rectangle [x0, x1] x [y0, y1] (empty when it is out of view).
-    struct Rect {
-        glm::ivec2 lo, hi;
-        bool visible;
-    };
-    std::vector<Rect> rects(volumes.size());
+    const glm::ivec2 columns(int(k.grid.x), int(k.grid.y));
+    // Each volume's column rectangle (x0, y0, x1, y1); x1 < x0 when it is out of view.
+    std::vector<glm::ivec4>& rects = b.rects;
+    rects.assign(volumes.size(), glm::ivec4(0, 0, -1, -1));
     for (std::size_t i = 0; i < volumes.size(); ++i) {
         shd::GpuFogVolume& v = volumes[i];
         const glm::vec3 c(v.center_shape);
         const float r = v.center_shape.w > 0.5f ? v.extent.w : glm::length(glm::vec3(v.extent));
         const float z = glm::dot(c - cam, forward);
-        Rect& rect = rects[i];
-        rect.visible = z + r > near && z - r < k.depth.f;
-        if (!rect.visible) {
+        if (!(z + r > near && z - r < k.depth.f)) {
             v.rotation.z = 1.0f;  // an empty slice range
             v.rotation.w = 0.0f;
             continue;
@@ -137,9 +132,10 @@ FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd
             std::clamp(shd::froxel_z01_from_depth(k.depth, std::max(z - r, near)), 0.0f, 1.0f) * D);
         v.rotation.w = std::min(
             D - 1.0f, std::floor(std::clamp(shd::froxel_z01_from_depth(k.depth, z + r), 0.0f, 1.0f) * D));
-        rect.lo = glm::ivec2(0);
-        rect.hi = glm::ivec2(columns) - 1;
-        if (z - r <= near) continue;  // straddles the camera plane: everywhere on screen
+        if (z - r <= near) {  // straddles the camera plane: everywhere on screen
+            rects[i] = glm::ivec4(0, 0, columns.x - 1, columns.y - 1);
+            continue;
+        }
         // The screen rectangle of the sphere's bounding box's corners.
         glm::vec2 lo(1e30f), hi(-1e30f);
         for (int corner = 0; corner < 8; ++corner) {
@@ -150,28 +146,28 @@ FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd
             hi = glm::max(hi, pixel);
         }
         const float tile = float(k.grid.w);
-        rect.lo = glm::clamp(glm::ivec2(glm::floor(lo / tile)), glm::ivec2(0), glm::ivec2(columns) - 1);
-        rect.hi = glm::clamp(glm::ivec2(glm::floor(hi / tile)), glm::ivec2(0), glm::ivec2(columns) - 1);
         if (hi.x < 0.0f || hi.y < 0.0f || lo.x >= float(columns.x) * tile || lo.y >= float(columns.y) * tile)
-            rect.visible = false;
+            continue;
+        const glm::ivec2 a = glm::clamp(glm::ivec2(glm::floor(lo / tile)), glm::ivec2(0), columns - 1);
+        const glm::ivec2 e = glm::clamp(glm::ivec2(glm::floor(hi / tile)), glm::ivec2(0), columns - 1);
+        rects[i] = glm::ivec4(a, e);
     }
-    FogVolumeBins b;
     for (b.bin_size = 4;; b.bin_size *= 2) {
-        b.bins_x = (columns.x + b.bin_size - 1) / b.bin_size;
-        b.bins_y = (columns.y + b.bin_size - 1) / b.bin_size;
+        b.bins_x = (std::uint32_t(columns.x) + b.bin_size - 1) / b.bin_size;
+        b.bins_y = (std::uint32_t(columns.y) + b.bin_size - 1) / b.bin_size;
+        const int s = int(b.bin_size);
         std::uint64_t total = 0;
-        for (const Rect& rect : rects)
-            if (rect.visible)
-                total += std::uint64_t(rect.hi.x / int(b.bin_size) - rect.lo.x / int(b.bin_size) + 1) *
-                         std::uint64_t(rect.hi.y / int(b.bin_size) - rect.lo.y / int(b.bin_size) + 1);
+        for (const glm::ivec4& rect : rects)
+            if (rect.z >= rect.x)
+                total += std::uint64_t(rect.z / s - rect.x / s + 1) * std::uint64_t(rect.w / s - rect.y / s + 1);
         if (total <= k_max_bin_entries || (b.bins_x == 1 && b.bins_y == 1)) break;
     }
+    const int s = int(b.bin_size);
     b.bins.assign(std::size_t(b.bins_x) * b.bins_y, glm::uvec2(0));
-    for (const Rect& rect : rects)
-        if (rect.visible)
-            for (int y = rect.lo.y / int(b.bin_size); y <= rect.hi.y / int(b.bin_size); ++y)
-                for (int x = rect.lo.x / int(b.bin_size); x <= rect.hi.x / int(b.bin_size); ++x)
-                    ++b.bins[std::size_t(y) * b.bins_x + std::size_t(x)].y;
+    for (const glm::ivec4& rect : rects)
+        if (rect.z >= rect.x)
+            for (int y = rect.y / s; y <= rect.w / s; ++y)
+                for (int x = rect.x / s; x <= rect.z / s; ++x) ++b.bins[std::size_t(y) * b.bins_x + std::size_t(x)].y;
     std::uint32_t offset = 0;
     for (glm::uvec2& bin : b.bins) {
         bin.x = offset;
@@ -180,13 +176,12 @@ FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd
     }
     b.entries.resize(offset);
     for (std::size_t i = 0; i < rects.size(); ++i)
-        if (rects[i].visible)
-            for (int y = rects[i].lo.y / int(b.bin_size); y <= rects[i].hi.y / int(b.bin_size); ++y)
-                for (int x = rects[i].lo.x / int(b.bin_size); x <= rects[i].hi.x / int(b.bin_size); ++x) {
+        if (rects[i].z >= rects[i].x)
+            for (int y = rects[i].y / s; y <= rects[i].w / s; ++y)
+                for (int x = rects[i].x / s; x <= rects[i].z / s; ++x) {
                     glm::uvec2& bin = b.bins[std::size_t(y) * b.bins_x + std::size_t(x)];
                     b.entries[bin.x + bin.y++] = std::uint32_t(i);
                 }
-    return b;
 }
 
 FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint32_t width,
@@ -375,14 +370,16 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
         f.previous_pre_exposure = f.pre_exposure;
     constants_ = make_constants(f);
     // Cull the volumes to the froxels they can touch.
-    std::vector<shd::GpuFogVolume> volumes = volumes_;
+    std::vector<shd::GpuFogVolume>& volumes = frame_volumes_;
+    volumes.assign(volumes_.begin(), volumes_.end());
     for (std::size_t i = 0; i < volumes.size(); ++i) {
         volumes[i].uvw_offset = glm::vec4(density_motion_[i].first + density_motion_[i].second * frame.time_s, 0.0f);
         // A scrolling texture changes the media every frame: their history would smear it.
         if (density_motion_[i].second != glm::vec3(0.0f) && volumes[i].texture.x != 0u) changed_ |= k_volumes_changed;
     }
     constants_.exposure.w = float(changed_);
-    const FogVolumeBins bins = bin_fog_volumes(volumes, constants_, frame.camera.view_proj);
+    bin_fog_volumes(volumes, constants_, frame.camera.view_proj, bins_);
+    const FogVolumeBins& bins = bins_;
     constants_.bins = glm::uvec4(bins.bin_size, bins.bins_x, bins.bins_y, 0u);
     rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));
     rec.update_buffer(sky_buffer_, frame.sky, sizeof(shd::SkyConstants));

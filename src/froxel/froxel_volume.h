@@ -52,9 +52,19 @@ struct FogVolumeBins {
     std::uint32_t bin_size = 4, bins_x = 0, bins_y = 0;
     std::vector<glm::uvec2> bins;
     std::vector<std::uint32_t> entries;
+    // Each volume's rectangle of columns (lo, hi; empty when out of view): working space,
+    // kept so that a frame reuses the last one's allocations.
+    std::vector<glm::ivec4> rects;
 };
-FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
-                              const glm::mat4& view_proj);
+// Fills `out` (its vectors reused) and each volume's slice range.
+void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
+                     const glm::mat4& view_proj, FogVolumeBins& out);
+inline FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
+                                     const glm::mat4& view_proj) {
+    FogVolumeBins b;
+    bin_fog_volumes(volumes, k, view_proj, b);
+    return b;
+}
 
 // Checks a fog volume as the API receives it (the scene file's checks are scene_file.cpp's):
 // throws brume::Error naming `where` (e.g. "fog volume 3") and the field when a size is not
@@ -137,6 +147,8 @@ private:
     HeightFogDesc height_fog_;
     glm::vec3 sky_luminance_, ground_luminance_;
     std::vector<shd::GpuFogVolume> volumes_;
+    std::vector<shd::GpuFogVolume> frame_volumes_;  // this frame's (culling, scroll), reused
+    FogVolumeBins bins_;                             // this frame's culling, reused
     // Per volume: its density texture's offset and scroll (uvw_offset = offset + scroll t).
     std::vector<std::pair<glm::vec3, glm::vec3>> density_motion_;
     // The density textures' texels, 4 to a word, uploaded when the set of textures changes.

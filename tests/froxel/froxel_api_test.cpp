@@ -152,7 +152,7 @@ TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
     std::printf("culling: %zu point-volume hits checked; %zu list entries for %zu volumes over %u bins\n", hits,
                 listed_total, volumes.size(), bins.bins_x * bins.bins_y);
     EXPECT_GT(hits, 1000u);
-    // It must cull: far fewer entries than every volume in every bin (measured 21%).
+    // It must cull: far fewer entries than every volume in every bin (measured 18%).
     EXPECT_LT(listed_total, volumes.size() * bins.bins.size() / 3);
 }
 
