@@ -73,7 +73,8 @@ public:
     // sky pass covers the air alone (per-pixel aerial perspective), the fog is not drawn.
     void set_froxel_fog(bool enabled);
     // steps > 0: instead of the froxel passes, the same media ray marched per pixel in that
-    // many steps (the benchmarks' yardstick: much slower); 0: the froxel volume.
+    // many steps (the benchmarks' yardstick: much slower; the air stays the sky pass's);
+    // 0: the froxel volume.
     void set_fog_brute_force(std::uint32_t steps);
     // The next frame uses no history (a camera cut the host knows of).
     void reset_history();

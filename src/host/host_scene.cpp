@@ -133,10 +133,12 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     const bool froxels = s.froxels && s.froxels_enabled;
     const std::uint32_t sky_steps =
         s.sky_scattering == HostScene::SkyScattering::tables ? 0u : s.settings.sky_steps;
-    // The sky pass starts where the froxel volume (which holds the air in front) ends.
+    // The sky pass starts where the froxel volume (which holds the air in front) ends; the
+    // brute-force march holds the media only, so with it the sky pass keeps all the air.
+    const bool froxel_air = froxels && s.fog_brute_force_steps == 0;
     const shd::SkyConstants sky =
         atmosphere::SkyPass::constants(s.constants, s.scene.sun, s.scene.moon, sky_steps,
-                                       froxels ? s.froxels->settings().far_m : 0.0f);
+                                       froxel_air ? s.froxels->settings().far_m : 0.0f);
     if (s.atmosphere_luts && s.sky_pass_enabled)
         s.sky_pass->record(rec, *s.atmosphere_luts, sky, depth, color, s.cascades);
     if (froxels) {
