@@ -3,7 +3,8 @@
 // The froxel volume's yardstick: the same media and lights ray marched per pixel at full
 // resolution, `steps` steps over the same depth distribution up to the pixel's depth, no
 // grid, no history, composited over the host's colour like the apply pass. For benchmarks
-// (what the froxels save, and what they cost in accuracy).
+// (what the froxels save, and what they cost in accuracy). Built without the atmosphere:
+// under one the air stays the sky pass's and the lights reach the media undimmed by it.
 #include "froxel/froxel_common.glsl"
 #include "shared/host_scene.h"
 #include "shared/integration.h"
