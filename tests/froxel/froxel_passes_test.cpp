@@ -100,9 +100,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     cpu.bins = froxel::bin_fog_volumes(cpu.volumes, cpu.froxel, st.camera.view_proj);
     ASSERT_EQ(cpu.froxel.bins.x, cpu.bins.bin_size);
     cpu.lights = st.data.lights;
-    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx(), host.cascades());
-    std::vector<float> cascades(cascades_img.pixel_count());
-    for (std::size_t i = 0; i < cascades.size(); ++i) cascades[i] = cascades_img.pixels[i * 4];
+    const std::vector<float> cascades = io::read_image_channel(ctx(), host.cascades()).pixels;
     cpu.cascade_texels = &cascades;
 
     // Froxel depth: the farthest depth under each column, dilated 5x5.

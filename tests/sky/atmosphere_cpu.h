@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "atmosphere/atmosphere_luts.h"
+#include "io/gpu_readback.h"
 #include "io/image.h"
 #include "shared/atmosphere.h"
 #include "shared/sky_pass.h"
@@ -93,6 +95,35 @@ struct AtmosphereCpu {
 #undef BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT
 #undef BR_ATMOSPHERE_SCATTERING_LUT
 #undef BR_ATMOSPHERE_AERIAL_PERSPECTIVE
+};
+
+// The tables of a GPU LutSet read back once, and handed to an AtmosphereCpu.
+struct GpuAtmosphereTables {
+    io::ImageRGBA32F transmittance, multiple_scattering, sky_irradiance;
+    std::vector<float> rayleigh, mie, multiple;  // the 3D tables, 4 floats per texel
+
+    GpuAtmosphereTables(gpu::Context& ctx, atmosphere::LutSet& set) {
+        transmittance = io::read_image_rgba(ctx, set.transmittance);
+        multiple_scattering = io::read_image_rgba(ctx, set.multiple_scattering);
+        sky_irradiance = io::read_image_rgba(ctx, set.sky_irradiance);
+        const std::size_t n = std::size_t(BR_SCATTERING_LUT_MU_S_SIZE) * BR_SCATTERING_LUT_MU_SIZE *
+                              BR_SCATTERING_LUT_R_SIZE;
+        auto decode3d = [&](gpu::Image& image) {
+            return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx, image), n);
+        };
+        rayleigh = decode3d(set.rayleigh);
+        mie = decode3d(set.mie);
+        multiple = decode3d(set.multiple);
+    }
+    void attach(AtmosphereCpu& cpu) const {
+        cpu.transmittance_table = &transmittance;
+        cpu.multiple_scattering_table = &multiple_scattering;
+        cpu.sky_irradiance_table = &sky_irradiance;
+        cpu.rayleigh_table = &rayleigh;
+        cpu.mie_table = &mie;
+        cpu.multiple_table = &multiple;
+        cpu.table_size = uvec3(BR_SCATTERING_LUT_MU_S_SIZE, BR_SCATTERING_LUT_MU_SIZE, BR_SCATTERING_LUT_R_SIZE);
+    }
 };
 
 }  // namespace brume::shd

@@ -267,26 +267,14 @@ TEST_F(AtmosphereLutsTest, EnergyIsConservedWithoutAbsorption) {
     AtmosphereLuts luts(ctx(), d, sun, MoonDesc{});
     build(luts);
     LutSet& set = luts.current();
-    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx(), set.transmittance);
-    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx(), set.sky_irradiance);
-    const std::size_t n = std::size_t(shd::BR_SCATTERING_LUT_MU_S_SIZE) * shd::BR_SCATTERING_LUT_MU_SIZE *
-                          shd::BR_SCATTERING_LUT_R_SIZE;
-    auto decode3d = [&](gpu::Image& image) {
-        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx(), image), n);
-    };
-    const auto rayleigh = decode3d(set.rayleigh), mie = decode3d(set.mie), multiple = decode3d(set.multiple);
+    const shd::GpuAtmosphereTables tables(ctx(), set);
     shd::AtmosphereCpu cpu;
-    cpu.transmittance_table = &transmittance;
-    cpu.sky_irradiance_table = &irradiance;
-    cpu.rayleigh_table = &rayleigh;
-    cpu.mie_table = &mie;
-    cpu.multiple_table = &multiple;
-    cpu.table_size = glm::uvec3(shd::BR_SCATTERING_LUT_MU_S_SIZE, shd::BR_SCATTERING_LUT_MU_SIZE,
-                                shd::BR_SCATTERING_LUT_R_SIZE);
+    tables.attach(cpu);
     const shd::AtmosphereParams& atm = luts.params();
     const float R = atm.radii.x, Rt = atm.radii.y;
     const glm::vec3 direct = cpu.atmosphere_transmittance_to_top(atm, R, 1.0f);
-    const glm::vec3 sky = shd::AtmosphereCpu::bilinear(irradiance, shd::atmosphere_sky_irradiance_uv(atm, R, 1.0f));
+    const glm::vec3 sky =
+        shd::AtmosphereCpu::bilinear(tables.sky_irradiance, shd::atmosphere_sky_irradiance_uv(atm, R, 1.0f));
     // E_up: the sun at the zenith makes the radiance independent of the azimuth; midpoint
     // rule in mu over [-1, 0] with 256 nodes (the horizon's kink is resolved to 0.2%).
     glm::vec3 up(0.0f);

@@ -99,11 +99,9 @@ void expect_lighting_matches_shared_code(HostAtmosphereTest& t, const Scene& sce
     const io::ImageRGBA32F depth = io::read_image_rgba(ctx, host->depth());
     const io::ImageRGBA32F normal = io::read_image_rgba(ctx, host->normal());
     const io::ImageRGBA32F albedo = io::read_image_rgba(ctx, host->albedo());
-    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx, host->cascades());
+    const std::vector<float> cascades = io::read_image_channel(ctx, host->cascades()).pixels;
     const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx, luts.transmittance);
     const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx, luts.sky_irradiance);
-    std::vector<float> cascades(cascades_img.pixel_count());
-    for (std::size_t i = 0; i < cascades.size(); ++i) cascades[i] = cascades_img.pixels[i * 4];
     shd::HostAtmosphereCpu cpu;
     cpu.frame = st.constants;
     cpu.atmosphere_params = st.atmosphere_luts->params();

@@ -58,28 +58,11 @@ void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering sca
     gpu::Context& ctx = test::gpu_context();
     auto& st = f.host->state();
     auto& set = st.atmosphere_luts->current();
-    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx, set.transmittance);
-    const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx, set.sky_irradiance);
-    const io::ImageRGBA32F ms = io::read_image_rgba(ctx, set.multiple_scattering);
-    const std::size_t n = std::size_t(shd::BR_SCATTERING_LUT_MU_S_SIZE) * shd::BR_SCATTERING_LUT_MU_SIZE *
-                          shd::BR_SCATTERING_LUT_R_SIZE;
-    auto decode3d = [&](gpu::Image& image) {
-        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx, image), n);
-    };
-    const auto rayleigh = decode3d(set.rayleigh), mie = decode3d(set.mie), multiple = decode3d(set.multiple);
-    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx, f.host->cascades());
-    std::vector<float> cascades(cascades_img.pixel_count());
-    for (std::size_t i = 0; i < cascades.size(); ++i) cascades[i] = cascades_img.pixels[i * 4];
+    const shd::GpuAtmosphereTables tables(ctx, set);
+    const std::vector<float> cascades = io::read_image_channel(ctx, f.host->cascades()).pixels;
     shd::AtmosphereCpu cpu;
-    cpu.transmittance_table = &transmittance;
-    cpu.sky_irradiance_table = &irradiance;
-    cpu.multiple_scattering_table = &ms;
-    cpu.rayleigh_table = &rayleigh;
-    cpu.mie_table = &mie;
-    cpu.multiple_table = &multiple;
+    tables.attach(cpu);
     cpu.cascade_texels = &cascades;
-    cpu.table_size = glm::uvec3(shd::BR_SCATTERING_LUT_MU_S_SIZE, shd::BR_SCATTERING_LUT_MU_SIZE,
-                                shd::BR_SCATTERING_LUT_R_SIZE);
     const std::uint32_t steps = f.host->settings().sky_steps;
     const shd::SkyConstants k =
         atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, marched ? steps : 0u);
@@ -187,14 +170,10 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
     Frame f = render(scene, 48, 27);
     auto& st = f.host->state();
     auto& set = st.atmosphere_luts->current();
-    const io::ImageRGBA32F transmittance = io::read_image_rgba(ctx(), set.transmittance);
-    const io::ImageRGBA32F ms = io::read_image_rgba(ctx(), set.multiple_scattering);
-    const io::ImageRGBA32F cascades_img = io::read_image_rgba(ctx(), f.host->cascades());
-    std::vector<float> cascades(cascades_img.pixel_count());
-    for (std::size_t i = 0; i < cascades.size(); ++i) cascades[i] = cascades_img.pixels[i * 4];
+    const shd::GpuAtmosphereTables tables(ctx(), set);
+    const std::vector<float> cascades = io::read_image_channel(ctx(), f.host->cascades()).pixels;
     shd::AtmosphereCpu cpu;
-    cpu.transmittance_table = &transmittance;
-    cpu.multiple_scattering_table = &ms;
+    tables.attach(cpu);
     cpu.cascade_texels = &cascades;
     cpu.sky = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, 0u);
     const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
