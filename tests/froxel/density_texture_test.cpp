@@ -15,6 +15,7 @@
 #include "io/image_io.h"
 #include "reference/reference_renderer.h"
 #include "scene/scene_file.h"
+#include "froxel/fog_light.h"
 #include "support/gpu_fixture.h"
 #include "support/test_files.h"
 
@@ -83,23 +84,14 @@ TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
     compare::CompareOptions co;
     co.reference_stderr = &ref.standard_error;
     const compare::CompareResult c = compare::compare_images(gpu, ref.radiance, co);
-    Scene bare = scene;
-    bare.media = MediaDesc{};
-    HostScene bare_host(ctx(), bare, scene.output.width, scene.output.height);
-    test::submit_and_wait([&](VkCommandBuffer cmd) { bare_host.record_frame(cmd, 0, nullptr); });
-    const io::ImageRGBA32F backdrop = io::read_image_rgba(ctx(), bare_host.color());
-    double added_gpu = 0.0, added_ref = 0.0;
-    for (std::size_t i = 0; i < gpu.pixel_count(); ++i) {
-        added_gpu += gpu.pixels[i * 4 + 1] - backdrop.pixels[i * 4 + 1];
-        added_ref += ref.radiance.pixels[i * 4 + 1] - backdrop.pixels[i * 4 + 1];
-    }
+    const double ratio = test::fog_light_ratio(ctx(), scene, gpu, ref.radiance);
     const std::string summary = compare::format_compare_summary(c);
-    std::printf("density texture (reference %.1f s), light added %.3f:\n%s", ref.seconds, added_gpu / added_ref,
+    std::printf("density texture (reference %.1f s), light added %.3f:\n%s", ref.seconds, ratio,
                 summary.c_str());
     EXPECT_GT(c.psnr_db, 25.0) << summary;
     EXPECT_LT(c.mean_rel_error, 0.12) << summary;
-    EXPECT_GT(added_gpu / added_ref, 1.0);
-    EXPECT_LT(added_gpu / added_ref, 1.12);
+    EXPECT_GT(ratio, 1.0);
+    EXPECT_LT(ratio, 1.12);
 }
 
 // Bad textures are refused with the file, the JSON pointer and the reason.

@@ -17,6 +17,7 @@
 #include "compare/image_compare.h"
 #include "io/gpu_readback.h"
 #include "reference/reference_renderer.h"
+#include "froxel/fog_light.h"
 #include "support/gpu_fixture.h"
 
 namespace brume {
@@ -189,20 +190,7 @@ TEST_P(FroxelVsReference, MatchesTheSingleScatteringReference) {
     compare::write_compare_report(dir.string(), c, gpu, ref.radiance, "froxel volume", "reference");
     const std::string summary = compare::format_compare_summary(c);
     std::printf("%s (reference %.1f s):\n%s", k.name, ref.seconds, summary.c_str());
-    // The light the fog adds: the same scene without media gives the backdrop.
-    Scene bare = scene;
-    bare.media = MediaDesc{};
-    HostScene bare_host(ctx(), bare, scene.output.width, scene.output.height);
-    test::submit_and_wait([&](VkCommandBuffer cmd) { bare_host.record_frame(cmd, 0, nullptr); });
-    const io::ImageRGBA32F backdrop = io::read_image_rgba(ctx(), bare_host.color());
-    double added_gpu = 0.0, added_ref = 0.0;
-    auto lum = [](const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; };
-    for (std::uint32_t y = 0; y < gpu.height; ++y)
-        for (std::uint32_t x = 0; x < gpu.width; ++x) {
-            added_gpu += lum(gpu.at(x, y)) - lum(backdrop.at(x, y));
-            added_ref += lum(ref.radiance.at(x, y)) - lum(backdrop.at(x, y));
-        }
-    const double ratio = added_gpu / added_ref;
+    const double ratio = test::fog_light_ratio(ctx(), scene, gpu, ref.radiance);
     std::printf("  light added by the fog, GPU / reference: %.3f\n", ratio);
     EXPECT_GT(ratio, k.min_light_ratio);
     EXPECT_LT(ratio, k.max_light_ratio);
