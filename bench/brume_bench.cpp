@@ -29,6 +29,7 @@
 #include "reference/reference_renderer.h"
 #include "brume/error.h"
 #include "brume/host_scene.h"
+#include "brume/volumetrics.h"
 #include "gpu/context_state.h"
 #include "scene/scene_file.h"
 
@@ -153,7 +154,7 @@ void run_sky_benchmarks(std::uint32_t w, std::uint32_t h, std::uint32_t frames) 
     brume::HostScene host(ctx, scene, w, h);
     brume::gpu::GpuTimer timer(ctx);
     std::cout << fmt::format("\n== atmosphere sky pass {}x{} (noon, {} sky steps) ==\n", w, h,
-                             host.settings().sky_steps);
+                             brume::sky_march_steps(scene.quality));
     double marched_ms = 0.0;
     for (auto scattering : {brume::HostScene::SkyScattering::marched, brume::HostScene::SkyScattering::tables}) {
         host.set_sky_scattering(scattering);

@@ -20,7 +20,8 @@ function(brume_embed_shaders)
         add_custom_command(
             OUTPUT ${inc}
             COMMAND ${CMAKE_COMMAND} -E make_directory ${inc_dir}
-            COMMAND ${GLSLC} --target-env=vulkan1.2 -O -Werror -mfmt=c
+            # -g keeps OpName, which -O alone strips: passes bind resources by reflected name.
+            COMMAND ${GLSLC} --target-env=vulkan1.2 -O -g -Werror -mfmt=c
                     -I ${ARG_ROOT} -MD -MF ${inc}.d
                     -o ${inc} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
             DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader}

@@ -25,7 +25,6 @@ struct HostSettings {
     std::uint32_t shadow_steps = 128;        // steps of a shadow ray
     float shadow_distance_m = 400.0f;        // view distance the 4 cascades cover
     float max_distance_m = 4000.0f;          // rays end here (sky beyond)
-    std::uint32_t sky_steps = 40;            // sky pass: march steps per sky pixel and light
 };
 HostSettings host_settings(Quality quality);
 

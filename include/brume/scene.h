@@ -39,6 +39,7 @@ struct SunDesc {
     // the scene.
     float illuminance_lux = 100000.0f;
     float angular_radius_deg = 0.2679f;  // 0.004675 rad (Bruneton 2017)
+    bool operator==(const SunDesc&) const = default;
 };
 
 // A second directional light seen through the atmosphere (its disk is drawn by the sky).
@@ -48,6 +49,7 @@ struct MoonDesc {
     glm::vec3 color{1.0f};
     float illuminance_lux = 0.25f;  // full moon at the top of the atmosphere
     float angular_radius_deg = 0.2588f;
+    bool operator==(const MoonDesc&) const = default;
 };
 
 // A planet's atmosphere after Bruneton 2017 / Hillaire 2020: Rayleigh and Mie scattering
@@ -70,6 +72,7 @@ struct AtmosphereDesc {
     // Altitude of the scene's y = 0 above the planet's surface: the scene sits on top of
     // the planet at its north pole, +Y up.
     float origin_altitude_m = 0.0f;
+    bool operator==(const AtmosphereDesc&) const = default;
 };
 
 struct PointLight {

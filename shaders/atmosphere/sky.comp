@@ -17,7 +17,7 @@ layout(rgba16f, set = 0, binding = 6) uniform image2D color;
 layout(std140, set = 0, binding = 7) uniform Sky { SkyConstants sky; };
 layout(set = 0, binding = 8) uniform sampler2D sky_irradiance_lut;
 layout(set = 0, binding = 9) uniform sampler2D multiple_scattering_lut;
-layout(r32f, set = 0, binding = 10) readonly uniform image2DArray cascades;
+layout(set = 0, binding = 10) uniform sampler2DArray cascades;  // the host's, any depth or float format
 
 vec3 br_transmittance_lut(vec2 uv) { return textureLod(transmittance_lut, uv, 0.0f).rgb; }
 #define BR_ATMOSPHERE_SCATTERING_LUT
@@ -29,7 +29,7 @@ void br_scattering_lut(vec3 uvw, out vec3 rayleigh, out vec3 mie, out vec3 multi
 vec3 br_sky_irradiance_lut(vec2 uv) { return textureLod(sky_irradiance_lut, uv, 0.0f).rgb; }
 #define BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT
 vec3 br_multiple_scattering_lut(vec2 uv) { return textureLod(multiple_scattering_lut, uv, 0.0f).rgb; }
-float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
+float br_cascade_texel(ivec3 texel) { return texelFetch(cascades, texel, 0).r; }
 #include "shared/sky_pass_body.h"
 #define BR_ATMOSPHERE_AERIAL_PERSPECTIVE
 float br_light_visibility(vec3 p) { return sky_cascade_visibility(p); }

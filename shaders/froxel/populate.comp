@@ -15,7 +15,7 @@ layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
 layout(std430, set = 0, binding = 1) readonly buffer Volumes { GpuFogVolume volumes[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Lights { GpuPointLight lights[]; };
 layout(std140, set = 0, binding = 3) uniform Sky { SkyConstants sky; };
-layout(r32f, set = 0, binding = 4) readonly uniform image2DArray cascades;
+layout(set = 0, binding = 4) uniform sampler2DArray cascades;  // the host's, any depth or float format
 layout(set = 0, binding = 5) uniform sampler3D prev_media;
 layout(set = 0, binding = 6) uniform sampler3D prev_radiance;
 layout(rgba16f, set = 0, binding = 7) writeonly uniform image3D out_media;     // sigma_s, sigma_t
@@ -30,7 +30,7 @@ uint br_volume_bin_count(uint bin) { return bins[bin].y; }
 float br_density_texel(uint i) { return float((density_words[i >> 2] >> ((i & 3u) * 8u)) & 0xFFu) * (1.0f / 255.0f); }
 uint br_volume_bin_entry(uint bin, uint k) { return bin_entries[bins[bin].x + k]; }
 GpuPointLight br_point_light(uint i) { return lights[i]; }
-float br_cascade_texel(ivec3 texel) { return imageLoad(cascades, texel).r; }
+float br_cascade_texel(ivec3 texel) { return texelFetch(cascades, texel, 0).r; }
 #include "shared/froxel_media_body.h"
 #include "shared/sky_pass_body.h"
 #include "shared/froxel_populate_body.h"

@@ -26,6 +26,20 @@ BR_INLINE vec2 cascade_texel_coord(vec3 p, vec3 l, vec4 cascade, float res) {
     return (vec2(dot(d, right), dot(d, up)) / cascade.w * 0.5f + vec2(0.5f)) * res - vec2(0.5f);
 }
 
+// The cascade (centre xyz, half size w) as a world -> clip matrix of the kind an engine
+// hands Brume: x, y in [-1, 1] across the square, z the light-axis height dot(p, l) that
+// the map stores (larger is nearer the light), w 1.
+BR_INLINE mat4 cascade_world_to_clip(vec3 l, vec4 cascade) {
+    vec3 right;
+    vec3 up;
+    cascade_basis(l, right, up);
+    float inv = 1.0f / cascade.w;
+    vec3 c = vec3(cascade);
+    return mat4(vec4(right.x * inv, up.x * inv, l.x, 0.0f), vec4(right.y * inv, up.y * inv, l.y, 0.0f),
+                vec4(right.z * inv, up.z * inv, l.z, 0.0f),
+                vec4(-dot(right, c) * inv, -dot(up, c) * inv, 0.0f, 1.0f));
+}
+
 // The first cascade whose far distance covers view_depth (4 when none does).
 BR_INLINE uint cascade_for_view_depth(vec4 cascade_far, float view_depth) {
     for (uint i = 0u; i < 4u; ++i)

@@ -16,15 +16,22 @@ struct SkyConstants {
     vec4 moon_direction;    // xyz; w cos(angular radius)
     vec4 moon_illuminance;  // rgb at the top of the atmosphere (lux); 0 without a moon
     vec4 camera_forward;    // xyz unit view axis; w near plane distance (m)
-    vec4 cascade_center[4]; // the host's sun cascades (shared/shadow_cascades.h)
-    vec4 cascade_far;       // view-axis distance where each cascade ends (m)
-    vec4 cascade_params;    // x resolution (texels); y aerial-perspective steps;
+    // The host's shadow cascades of the light they follow (cascade_light), as the host
+    // made them: per cascade, world -> its clip space (x, y in [-1, 1] across the map in
+    // Vulkan's orientation, z / w the depth it stores), and its texel footprint along the
+    // light in stored-depth units, signed: + when a larger stored depth is nearer the
+    // light (reverse-Z maps, Brume's light-axis heights), - when smaller (forward-Z).
+    mat4 cascade_matrix[4];
+    vec4 cascade_far;       // view-axis distance where each cascade ends (m); -1: unused
+    vec4 cascade_bias;      // one texel along the light, signed as above (see cascade_matrix)
+    vec4 cascade_params;    // x map width (texels); y aerial-perspective steps;
                             // z sky march steps (0: the sky from the 3D tables);
                             // w view-axis depth where the pass starts (m): the froxel
                             // volume's far end when it holds the air in front, else 0
     vec4 cascade_light;     // xyz the light the cascades follow; w 1 when the moon
+    vec4 cascade_map;       // x width, y height (texels) of each cascade's map; z cascades
 };
-BR_STATIC_ASSERT_SIZE(SkyConstants, 64 + 14 * 16);
+BR_STATIC_ASSERT_SIZE(SkyConstants, 5 * 64 + 12 * 16);
 
 // The unit view direction through a pixel centre (the host's camera_ray convention: the
 // near plane is NDC depth 1).

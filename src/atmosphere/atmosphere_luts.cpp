@@ -78,7 +78,9 @@ bool AtmosphereLuts::record_update_slice(gpu::Recorder& rec, std::uint32_t max_r
         {
             gpu::ScopedPass pass(rec, "atmosphere transmittance");
             auto& p = context_.pipeline("atmosphere/transmittance");
-            rec.dispatch_over(p, {{0, nullptr, &params_buffer_}, {1, &back.transmittance}},
+            rec.dispatch_over(p,
+                              {{"atmosphere", &params_buffer_},
+                               {"out_transmittance", &back.transmittance}},
                               quality_.transmittance_steps,
                               {shd::BR_TRANSMITTANCE_LUT_WIDTH, shd::BR_TRANSMITTANCE_LUT_HEIGHT, 1});
         }
@@ -89,9 +91,9 @@ bool AtmosphereLuts::record_update_slice(gpu::Recorder& rec, std::uint32_t max_r
                                            quality_.multiple_scattering_azimuth,
                                            quality_.multiple_scattering_steps};
             rec.dispatch(p,
-                         {{0, nullptr, &params_buffer_},
-                          {1, &back.transmittance},
-                          {2, &back.multiple_scattering}},
+                         {{"atmosphere", &params_buffer_},
+                          {"transmittance_lut", &back.transmittance},
+                          {"out_multiple_scattering", &back.multiple_scattering}},
                          push, sizeof(push),
                          p.groups_for({shd::BR_MULTIPLE_SCATTERING_LUT_SIZE,
                                        shd::BR_MULTIPLE_SCATTERING_LUT_SIZE, 1}));
@@ -111,12 +113,12 @@ bool AtmosphereLuts::record_update_slice(gpu::Recorder& rec, std::uint32_t max_r
         glm::uvec3 groups = p.groups_for({shd::BR_SCATTERING_LUT_MU_S_SIZE,
                                           shd::BR_SCATTERING_LUT_MU_SIZE, count});
         rec.dispatch(p,
-                     {{0, nullptr, &params_buffer_},
-                      {1, &back.transmittance},
-                      {2, &back.rayleigh},
-                      {3, &back.mie},
-                      {4, &back.multiple_scattering},
-                      {5, &back.multiple}},
+                     {{"atmosphere", &params_buffer_},
+                      {"transmittance_lut", &back.transmittance},
+                      {"out_rayleigh", &back.rayleigh},
+                      {"out_mie", &back.mie},
+                      {"multiple_scattering_lut", &back.multiple_scattering},
+                      {"out_multiple", &back.multiple}},
                      push, sizeof(push), groups);
         next_slice_ = std::min(total, next_slice_ + count);
     }
@@ -124,14 +126,14 @@ bool AtmosphereLuts::record_update_slice(gpu::Recorder& rec, std::uint32_t max_r
         // The irradiance integrates the finished 3D tables, then the set is complete.
         gpu::ScopedPass pass(rec, "atmosphere sky irradiance");
         auto& p = context_.pipeline("atmosphere/sky_irradiance");
-        // (The shader's transmittance binding is unused by the irradiance, so the SPIR-V
-        // does not declare it and it is not bound.)
+        // (The shader's transmittance_lut is unused by the irradiance, so the SPIR-V does
+        // not declare it and it is not bound.)
         rec.dispatch_over(p,
-                          {{0, nullptr, &params_buffer_},
-                           {2, &back.rayleigh},
-                           {3, &back.mie},
-                           {4, &back.multiple},
-                           {5, &back.sky_irradiance}},
+                          {{"atmosphere", &params_buffer_},
+                           {"rayleigh_lut", &back.rayleigh},
+                           {"mie_lut", &back.mie},
+                           {"multiple_lut", &back.multiple},
+                           {"out_irradiance", &back.sky_irradiance}},
                           quality_.sky_irradiance_azimuths,
                           {shd::BR_SKY_IRRADIANCE_LUT_WIDTH, shd::BR_SKY_IRRADIANCE_LUT_HEIGHT, 1});
         front_ = 1 - front_;

@@ -5,9 +5,10 @@
 #pragma once
 
 #include "atmosphere/atmosphere_luts.h"
+#include "brume/camera.h"
 #include "brume/gpu_resources.h"
+#include "brume/volumetrics.h"
 #include "gpu/recorder.h"
-#include "shared/host_scene.h"
 #include "shared/sky_pass.h"
 
 namespace brume::atmosphere {
@@ -19,20 +20,21 @@ public:
     // Aerial-perspective march steps per pixel.
     static constexpr std::uint32_t k_aerial_steps = 32;
 
-    // Constants of one frame from the host's (camera, resolution, sun cascades) and the
-    // scene's sun and moon. sky_steps > 0: sky pixels march the air with that many steps
-    // per light (quadratically spaced along rays of up to ~900 km, the exact sun-view
-    // azimuth at every point); 0: they read the 3D tables, which hold the mean over
-    // azimuths (Elek 2009): three texture reads instead of the march, but wrong towards
-    // and away from a low sun (docs/pipeline.md).
-    // start_depth_m: the view-axis depth where the pass starts (the froxel volume's far
-    // end when it holds the air in front; nearer surfaces are then left alone), else 0.
-    static shd::SkyConstants constants(const shd::HostFrameConstants& host, const SunDesc& sun,
-                                       const MoonDesc& moon, std::uint32_t sky_steps,
-                                       float start_depth_m = 0.0f);
+    // Constants of one frame: the camera (Brume's view of the engine's), the engine's
+    // shadow cascades (shared/sky_pass.h's cascade_matrix), the sun and the moon.
+    // sky_steps > 0: sky pixels march the air with that many steps per light
+    // (quadratically spaced along rays of up to ~900 km, the exact sun-view azimuth at
+    // every point); 0: they read the 3D tables, which hold the mean over azimuths (Elek
+    // 2009): three texture reads instead of the march, but wrong towards and away from a
+    // low sun (docs/pipeline.md). start_depth_m: the view-axis depth where the pass starts
+    // (the froxel volume's far end when it holds the air in front; nearer surfaces are
+    // then left alone), else 0.
+    static shd::SkyConstants constants(const CameraState& camera, std::uint32_t width, std::uint32_t height,
+                                       const ShadowCascades& cascades, const SunDesc& sun, const MoonDesc& moon,
+                                       std::uint32_t sky_steps, float start_depth_m = 0.0f);
 
-    // depth: R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and written;
-    // cascades: the host's R32_SFLOAT sun cascades (shared/shadow_cascades.h).
+    // depth: Brume's R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and
+    // written; cascades: the host's (a 2D array image, sampled).
     void record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyConstants& constants,
                 gpu::Image& depth, gpu::Image& color, gpu::Image& cascades);
 

@@ -4,6 +4,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "core/view.h"
+
 namespace brume {
 
 glm::mat4 reverse_z_infinite_perspective(float fov_y_rad, float aspect, float near_m) {
@@ -32,12 +34,7 @@ CameraState make_camera(glm::vec3 position, glm::vec3 target, float fov_y_deg, f
     c.view = glm::lookAt(position, position + c.forward, c.up);
     c.proj = reverse_z_infinite_perspective(c.fov_y_rad, c.aspect, near_m);
     c.view_proj = c.proj * c.view;
-    // A pixel offset is an NDC offset of 2 * px / size; clip.x gains offset * clip.w, and
-    // clip.w = -view_z, so the third column takes -offset.
-    glm::mat4 jittered = c.proj;
-    jittered[2][0] = -2.0f * jitter_px.x / static_cast<float>(width);
-    jittered[2][1] = -2.0f * jitter_px.y / static_cast<float>(height);
-    c.view_proj_jittered = jittered * c.view;
+    c.view_proj_jittered = core::jittered_projection(c.proj, jitter_px, width, height) * c.view;
     return c;
 }
 

@@ -10,13 +10,13 @@ void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& s
     gpu::ScopedPass pass(rec, "froxel apply");
     auto& p = rec.context().pipeline("froxel/apply");
     rec.dispatch(p,
-                 {{0, nullptr, &r.constants},
-                  {1, &r.scatter},
-                  {2, &r.extinction},
-                  {3, &scene_depth},
-                  {4, &color},
-                  {5, &aov_in_scatter},
-                  {6, &aov_transmittance}},
+                 {{"froxel", &r.constants},
+                  {"integrated_scatter", &r.scatter},
+                  {"integrated_transmittance", &r.extinction},
+                  {"scene_depth", &scene_depth},
+                  {"color", &color},
+                  {"aov_in_scatter", &aov_in_scatter},
+                  {"aov_transmittance", &aov_transmittance}},
                  nullptr, 0, p.groups_for({width, height, 1}));
 }
 

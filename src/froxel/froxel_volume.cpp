@@ -184,8 +184,8 @@ void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelC
                 }
 }
 
-FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint32_t width,
-                           std::uint32_t height, const FroxelSettings& settings)
+FroxelVolume::FroxelVolume(gpu::Context& context, std::uint32_t width, std::uint32_t height,
+                           const FroxelSettings& settings)
     : context_(context), settings_(settings), width_(width), height_(height) {
     if (width == 0 || height == 0) throw Error("froxel volume: the screen size must not be 0");
     if (settings.tile_px == 0 || settings.slices == 0 || !(settings.far_m > 0.0f) ||
@@ -193,9 +193,6 @@ FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint3
         throw Error("froxel volume: invalid settings (tile, slices, far, k or history weight)");
     grid_ = glm::uvec3((width + settings.tile_px - 1) / settings.tile_px,
                        (height + settings.tile_px - 1) / settings.tile_px, settings.slices);
-    height_fog_ = scene.media.height_fog;
-    sky_luminance_ = scene.sky_luminance;
-    ground_luminance_ = scene.ground_luminance;
 
     constants_buffer_ = gpu::Buffer::create(context, "froxel constants", sizeof(shd::FroxelConstants),
                                             VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
@@ -213,14 +210,14 @@ FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint3
                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     bin_entry_buffer_ = gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    for (int i = 0; i < 2; ++i) {
+    for (std::uint32_t i = 0; i < k_froxel_ring_slots; ++i) {
         bin_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volume bins staging {}", i), bin_bytes,
                                               VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
         bin_entry_staging_[i] =
             gpu::Buffer::create(context, fmt::format("fog volume bin entries staging {}", i), entry_bytes,
                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
     }
-    for (int i = 0; i < 2; ++i) {
+    for (std::uint32_t i = 0; i < k_froxel_ring_slots; ++i) {
         volume_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volumes staging {}", i), volume_bytes,
                                                  VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
         light_staging_[i] = gpu::Buffer::create(context, fmt::format("froxel lights staging {}", i), light_bytes,
@@ -240,9 +237,7 @@ FroxelVolume::FroxelVolume(gpu::Context& context, const Scene& scene, std::uint3
         make_image(context, "fog transmittance AOV", VK_FORMAT_R16G16B16A16_SFLOAT, {width, height, 1});
     scatter_ = make_image(context, "froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
     extinction_ = make_image(context, "froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
-
-    std::vector<MediumVolume> volumes = scene.media.volumes;
-    set_fog_volumes(volumes);
+    set_fog_volumes({});
 }
 
 void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
@@ -330,24 +325,24 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
     k.screen = glm::vec4(float(width_), float(height_), 1.0f / float(width_), 1.0f / float(height_));
     k.depth = shd::froxel_depth_params(cam.near_m, settings_.far_m, settings_.depth_k);
     // A 3D Halton point per frame (bases 2, 3, 5; 32-frame cycle) within the froxel.
-    const std::uint32_t i = frame.frame_index % 32u + 1u;
+    const std::uint32_t i = frame.jitter_index % 32u + 1u;
     const float w = settings_.history_weight;
     k.jitter = glm::vec4(halton(i, 2) - 0.5f, halton(i, 3) - 0.5f, halton(i, 5) - 0.5f, w);
     k.exposure = glm::vec4(frame.pre_exposure, frame.previous_pre_exposure, frame.atmosphere ? 1.0f : 0.0f,
                            float(changed_));
-    k.sky_luminance = glm::vec4(sky_luminance_, 0.0f);
-    k.ground_luminance = glm::vec4(ground_luminance_, 0.0f);
-    k.height_fog = glm::vec4(height_fog_.density_per_m, height_fog_.falloff_per_m, height_fog_.base_height_m,
-                             height_fog_.enabled ? 1.0f : 0.0f);
-    k.height_fog_albedo = glm::vec4(height_fog_.albedo, 0.0f);
-    k.height_fog_phase = glm::vec4(height_fog_.phase.g0, height_fog_.phase.g1, height_fog_.phase.w, 0.0f);
+    const HeightFogDesc& fog = frame.height_fog;
+    k.sky_luminance = glm::vec4(frame.sky_luminance, 0.0f);
+    k.ground_luminance = glm::vec4(frame.ground_luminance, 0.0f);
+    k.height_fog = glm::vec4(fog.density_per_m, fog.falloff_per_m, fog.base_height_m, fog.enabled ? 1.0f : 0.0f);
+    k.height_fog_albedo = glm::vec4(fog.albedo, 0.0f);
+    k.height_fog_phase = glm::vec4(fog.phase.g0, fog.phase.g1, fog.phase.w, 0.0f);
     if (frame.atmosphere) {
         // atmosphere.h's frame: the planet's centre lies R + the scene's altitude below y = 0.
         const shd::AtmosphereParams& a = frame.atmosphere->params();
         k.planet = glm::vec4(0.0f, -(a.radii.x + a.scene.x), 0.0f, a.radii.x);
     }
     k.counts = glm::uvec4(std::uint32_t(lights_.size()), std::uint32_t(volumes_.size()),
-                          frame.atmosphere ? 1u : 0u, frame.frame_index);
+                          frame.atmosphere ? 1u : 0u, frame.jitter_index);
     return k;
 }
 
@@ -384,8 +379,10 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));
     rec.update_buffer(sky_buffer_, frame.sky, sizeof(shd::SkyConstants));
     // This frame's volumes, lights and culling lists, through the staging buffers of its
-    // parity.
-    const std::uint32_t parity = frame.frame_index & 1u;
+    // frames-in-flight slot.
+    if (frame.ring_slot >= k_froxel_ring_slots)
+        throw Error(fmt::format("froxel volume: ring slot {} of {}", frame.ring_slot, k_froxel_ring_slots));
+    const std::uint32_t parity = frame.ring_slot;
     if (!volumes.empty()) {
         const std::uint64_t bytes = volumes.size() * sizeof(shd::GpuFogVolume);
         std::memcpy(volume_staging_[parity].mapped(), volumes.data(), bytes);
@@ -416,16 +413,16 @@ void FroxelVolume::record_brute_force(gpu::Recorder& rec, const FroxelFrame& fra
     auto& p = rec.context().pipeline("froxel/brute_force_march");
     const std::uint32_t push = steps;
     rec.dispatch(p,
-                 {{0, nullptr, &constants_buffer_},
-                  {1, nullptr, &volume_buffer_},
-                  {2, nullptr, &light_buffer_},
-                  {3, nullptr, &sky_buffer_},
-                  {4, frame.cascades},
-                  {5, frame.depth},
-                  {6, frame.color},
-                  {7, nullptr, &bin_buffer_},
-                  {8, nullptr, &bin_entry_buffer_},
-                  {9, nullptr, &density_buffer_}},
+                 {{"froxel", &constants_buffer_},
+                  {"volumes", &volume_buffer_},
+                  {"lights", &light_buffer_},
+                  {"sky", &sky_buffer_},
+                  {"cascades", frame.cascades},
+                  {"scene_depth", frame.depth},
+                  {"color", frame.color},
+                  {"bins", &bin_buffer_},
+                  {"bin_entries", &bin_entry_buffer_},
+                  {"density", &density_buffer_}},
                  &push, sizeof(push), p.groups_for({width_, height_, 1}));
 }
 

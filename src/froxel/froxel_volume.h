@@ -86,21 +86,27 @@ struct FroxelFrame {
     bool history_valid = false;     // false on the first frame and on camera cuts
     float pre_exposure = 1.0f;      // the host's exposure scale (radiance -> display)
     float previous_pre_exposure = 1.0f;
-    std::uint32_t frame_index = 0;  // jitter sequence
+    std::uint32_t jitter_index = 0; // the froxel jitter sequence
+    std::uint32_t ring_slot = 0;    // frames-in-flight slot: whose staging buffers to fill
     float time_s = 0.0f;            // scene time: scrolls the density textures
+    HeightFogDesc height_fog;       // the analytic height fog (disabled: none)
+    glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};  // the ambient without an atmosphere
     const shd::SkyConstants* sky = nullptr;  // directional lights, cascades (sky_pass.h)
-    gpu::Image* depth = nullptr;      // host R32 reverse-Z depth
-    gpu::Image* color = nullptr;      // host RGBA16F colour, read and written
-    gpu::Image* cascades = nullptr;   // host R32 cascades of the sky constants' light
+    gpu::Image* depth = nullptr;      // Brume's R32 reverse-Z depth (the converted host depth)
+    gpu::Image* color = nullptr;      // RGBA16F colour, read and written
+    gpu::Image* cascades = nullptr;   // the host's cascades of the sky constants' light
     atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
 };
 
+// Frames in flight the per-frame staging buffers allow (FroxelFrame::ring_slot < this).
+inline constexpr std::uint32_t k_froxel_ring_slots = 3;
+
 class FroxelVolume {
 public:
-    // `scene` gives the height fog, the fog volumes, the point lights and the ambient.
-    // Throws brume::Error on a scene it cannot render (too many volumes, invalid ones).
-    FroxelVolume(gpu::Context& context, const Scene& scene, std::uint32_t width,
-                 std::uint32_t height, const FroxelSettings& settings);
+    // Throws brume::Error on settings or a size it cannot serve. The media come with each
+    // frame (FroxelFrame) and through set_fog_volumes / set_point_lights.
+    FroxelVolume(gpu::Context& context, std::uint32_t width, std::uint32_t height,
+                 const FroxelSettings& settings);
 
     // Replaces the injected fog volumes from the next recorded frame on (a VFX system's
     // per-frame list). Validated first (nothing changes on error): at most
@@ -144,8 +150,6 @@ private:
     FroxelSettings settings_;
     std::uint32_t width_, height_;
     glm::uvec3 grid_;
-    HeightFogDesc height_fog_;
-    glm::vec3 sky_luminance_, ground_luminance_;
     std::vector<shd::GpuFogVolume> volumes_;
     std::vector<shd::GpuFogVolume> frame_volumes_;  // this frame's (culling, scroll), reused
     FogVolumeBins bins_;                             // this frame's culling, reused
@@ -159,8 +163,9 @@ private:
 
     gpu::Buffer constants_buffer_, sky_buffer_;
     gpu::Buffer volume_buffer_, light_buffer_, bin_buffer_, bin_entry_buffer_;
-    // By frame parity, so that a frame in flight keeps its own.
-    std::array<gpu::Buffer, 2> volume_staging_, light_staging_, bin_staging_, bin_entry_staging_;
+    // One per frames-in-flight slot, so that a frame in flight keeps its own.
+    std::array<gpu::Buffer, k_froxel_ring_slots> volume_staging_, light_staging_, bin_staging_,
+        bin_entry_staging_;
     gpu::Image column_depth_, froxel_depth_;
     std::array<gpu::Image, 2> media_, radiance_;  // ping-pong: current and history
     gpu::Image phase_, scatter_, extinction_;

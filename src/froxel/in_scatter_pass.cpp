@@ -8,22 +8,22 @@ namespace brume::froxel {
 // RGB extinction, with the atmosphere's air when there is one (froxel/in_scatter*.comp).
 void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r, atmosphere::AtmosphereLuts* atmosphere) {
     gpu::ScopedPass pass(rec, "froxel in-scatter");
-    std::array<gpu::Bind, 11> binds = {{{0, nullptr, &r.constants},
-                                        {1, nullptr, &r.sky},
-                                        {2, &r.media},
-                                        {3, &r.radiance},
-                                        {4, &r.phase},
-                                        {5, &r.scatter},
-                                        {6, &r.extinction}}};
+    std::array<gpu::Bind, 11> binds = {{{"froxel", &r.constants},
+                                        {"sky", &r.sky},
+                                        {"media", &r.media},
+                                        {"radiance", &r.radiance},
+                                        {"phase_image", &r.phase},
+                                        {"out_in_scatter", &r.scatter},
+                                        {"out_extinction", &r.extinction}}};
     std::size_t count = 7;
     const char* shader = "froxel/in_scatter";
     if (atmosphere) {
         atmosphere::LutSet& luts = atmosphere->current();
         shader = "froxel/in_scatter_atmosphere";
-        binds[count++] = {7, nullptr, &atmosphere->params_buffer()};
-        binds[count++] = {8, &luts.transmittance};
-        binds[count++] = {9, &luts.multiple_scattering};
-        binds[count++] = {10, &luts.sky_irradiance};
+        binds[count++] = {"atmosphere", &atmosphere->params_buffer()};
+        binds[count++] = {"transmittance_lut", &luts.transmittance};
+        binds[count++] = {"multiple_scattering_lut", &luts.multiple_scattering};
+        binds[count++] = {"sky_irradiance_lut", &luts.sky_irradiance};
     }
     auto& p = rec.context().pipeline(shader);
     rec.dispatch(p, std::span<const gpu::Bind>(binds.data(), count), nullptr, 0, p.groups_for(r.grid));

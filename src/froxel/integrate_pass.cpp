@@ -6,7 +6,11 @@ namespace brume::froxel {
 void record_integrate_pass(gpu::Recorder& rec, FroxelPassResources& r) {
     gpu::ScopedPass pass(rec, "froxel integrate");
     auto& p = rec.context().pipeline("froxel/integrate");
-    rec.dispatch(p, {{0, nullptr, &r.constants}, {1, &r.froxel_depth}, {2, &r.scatter}, {3, &r.extinction}},
+    rec.dispatch(p,
+                 {{"froxel", &r.constants},
+                  {"froxel_depth", &r.froxel_depth},
+                  {"scatter", &r.scatter},
+                  {"extinction", &r.extinction}},
                  nullptr, 0, p.groups_for({r.grid.x, r.grid.y, 1}));
 }
 

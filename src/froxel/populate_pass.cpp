@@ -8,19 +8,19 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
     gpu::ScopedPass pass(rec, "froxel populate");
     auto& p = rec.context().pipeline("froxel/populate");
     rec.dispatch(p,
-                 {{0, nullptr, &r.constants},
-                  {1, nullptr, &r.volumes},
-                  {2, nullptr, &r.lights},
-                  {3, nullptr, &r.sky},
-                  {4, &cascades},
-                  {5, &r.prev_media},
-                  {6, &r.prev_radiance},
-                  {7, &r.media},
-                  {8, &r.radiance},
-                  {9, &r.phase},
-                  {10, nullptr, &r.bins},
-                  {11, nullptr, &r.bin_entries},
-                  {12, nullptr, &r.density}},
+                 {{"froxel", &r.constants},
+                  {"volumes", &r.volumes},
+                  {"lights", &r.lights},
+                  {"sky", &r.sky},
+                  {"cascades", &cascades},
+                  {"prev_media", &r.prev_media},
+                  {"prev_radiance", &r.prev_radiance},
+                  {"out_media", &r.media},
+                  {"out_radiance", &r.radiance},
+                  {"out_phase", &r.phase},
+                  {"bins", &r.bins},
+                  {"bin_entries", &r.bin_entries},
+                  {"density", &r.density}},
                  nullptr, 0, p.groups_for(r.grid));
 }
 

@@ -191,6 +191,23 @@ std::uint32_t type_bytes(const Module& m, std::uint32_t id, std::uint32_t matrix
 
 }  // namespace
 
+std::string snake_case(std::string_view type_name) {
+    auto lower = [](char c) { return c >= 'a' && c <= 'z'; };
+    auto upper = [](char c) { return c >= 'A' && c <= 'Z'; };
+    auto digit = [](char c) { return c >= '0' && c <= '9'; };
+    std::string s;
+    for (std::size_t i = 0; i < type_name.size(); ++i) {
+        const char c = type_name[i];
+        if (upper(c) && i > 0) {
+            const char prev = type_name[i - 1];
+            const bool next_lower = i + 1 < type_name.size() && lower(type_name[i + 1]);
+            if (lower(prev) || digit(prev) || (upper(prev) && next_lower)) s.push_back('_');
+        }
+        s.push_back(upper(c) ? static_cast<char>(c - 'A' + 'a') : c);
+    }
+    return s;
+}
+
 ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::string& name) {
     const Module m = parse(words, name);
     ShaderReflection r;
@@ -208,11 +225,18 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
         auto deco_it = m.decorations.find(v.id);
         const auto* decos = deco_it == m.decorations.end() ? nullptr : &deco_it->second;
         if (!has(decos, Binding)) continue;
-        const std::string var_name = m.names.count(v.id) ? m.names.at(v.id) : "?";
+        const Type* t = &m.types.at(type_id);
+        // A block with no instance name has an empty variable name: it goes by its type's.
+        std::string var_name = m.names.count(v.id) ? m.names.at(v.id) : "";
+        if (var_name.empty() && t->op == OpTypeStruct && m.names.count(type_id))
+            var_name = snake_case(m.names.at(type_id));
+        if (var_name.empty())
+            throw Error(fmt::format("shader '{}': binding {} has no name (SPIR-V without OpName; "
+                                    "compile with glslc -g)",
+                                    name, decos->at(Binding)));
         if (has(decos, DescriptorSet) && decos->at(DescriptorSet) != 0)
             throw Error(fmt::format("shader '{}': '{}' uses descriptor set {}, Brume uses set 0",
                                     name, var_name, decos->at(DescriptorSet)));
-        const Type* t = &m.types.at(type_id);
         if (t->op == OpTypeArray || t->op == OpTypeRuntimeArray)
             throw Error(fmt::format("shader '{}': '{}' is an array of resources, which Brume "
                                     "does not bind",
@@ -262,6 +286,13 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
     }
     std::sort(r.bindings.begin(), r.bindings.end(),
               [](const BindingInfo& a, const BindingInfo& b) { return a.binding < b.binding; });
+    for (std::size_t i = 0; i < r.bindings.size(); ++i)
+        for (std::size_t j = i + 1; j < r.bindings.size(); ++j)
+            if (r.bindings[i].name == r.bindings[j].name)
+                throw Error(fmt::format("shader '{}': bindings {} and {} are both named '{}'; "
+                                        "dispatches bind by name, so rename one",
+                                        name, r.bindings[i].binding, r.bindings[j].binding,
+                                        r.bindings[i].name));
     return r;
 }
 
@@ -332,9 +363,9 @@ Pipeline::~Pipeline() {
     vkDestroyDescriptorSetLayout(state_.device, set_layout_, nullptr);
 }
 
-const BindingInfo* Pipeline::binding(std::uint32_t index) const {
+const BindingInfo* Pipeline::binding(std::string_view name) const {
     for (const auto& b : reflection_.bindings)
-        if (b.binding == index) return &b;
+        if (b.name == name) return &b;
     return nullptr;
 }
 

@@ -1,11 +1,13 @@
 // Compute pipelines from embedded SPIR-V. The descriptor layout is not written by hand:
-// it is reflected from the SPIR-V (set 0 bindings, their kinds and whether the shader
-// only reads or only writes them), and the recorder derives barriers from the same facts.
+// it is reflected from the SPIR-V (set 0 bindings, their names and kinds and whether the
+// shader only reads or only writes them); the recorder binds by those names and derives
+// barriers from the same facts.
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -22,8 +24,18 @@ struct BindingInfo {
     BindingKind kind = BindingKind::storage_buffer;
     bool reads = true;
     bool writes = true;
+    // What a dispatch binds it by (gpu::Bind::name), unique within the shader: the variable's
+    // name (`uniform sampler3D prev_media` -> "prev_media"; `uniform Params {...} params` ->
+    // "params"); a block declared without an instance name (`buffer BinEntries { uint
+    // bin_entries[]; };`) is named by its block type in snake_case ("bin_entries").
     std::string name;
 };
+
+// An anonymous block's binding name from its type name: a '_' before each capital that
+// follows a lower-case letter or digit or starts a word after an acronym, then lower case
+// (Volumes -> volumes, BinEntries -> bin_entries, FroxelUniform -> froxel_uniform,
+// HDRTarget -> hdr_target).
+std::string snake_case(std::string_view type_name);
 
 struct ShaderReflection {
     std::vector<BindingInfo> bindings;  // sorted by binding
@@ -32,7 +44,8 @@ struct ShaderReflection {
 };
 
 // Parses the decorations and types Brume's shaders use; throws brume::Error on SPIR-V it
-// does not understand (e.g. descriptor set != 0, arrays of resources).
+// does not understand (e.g. descriptor set != 0, arrays of resources), on a binding with no
+// name (SPIR-V stripped of OpName) and on two bindings whose names are the same.
 ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::string& name);
 
 // The embedded SPIR-V module by name ("host/gbuffer"); empty when there is none.
@@ -48,7 +61,7 @@ public:
 
     const std::string& name() const { return name_; }
     const ShaderReflection& reflection() const { return reflection_; }
-    const BindingInfo* binding(std::uint32_t index) const;
+    const BindingInfo* binding(std::string_view name) const;  // null when not declared
     VkPipeline handle() const { return pipeline_; }
     VkPipelineLayout layout() const { return layout_; }
     // Workgroups needed to cover an extent with this shader's local size.

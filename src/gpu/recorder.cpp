@@ -1,6 +1,7 @@
 #include "gpu/recorder.h"
 
 #include <array>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -176,6 +177,24 @@ void Recorder::flush_barriers() {
     buffer_barriers_.clear();
 }
 
+namespace {
+const char* kind_name(BindingKind kind) {
+    switch (kind) {
+        case BindingKind::storage_image: return "storage image";
+        case BindingKind::sampled_image: return "sampled image";
+        case BindingKind::storage_buffer: return "storage buffer";
+        case BindingKind::uniform_buffer: return "uniform buffer";
+    }
+    return "resource";
+}
+
+std::string declared_names(const ShaderReflection& refl) {
+    std::string names;
+    for (const auto& b : refl.bindings) names += (names.empty() ? "" : ", ") + b.name;
+    return names.empty() ? "none" : names;
+}
+}  // namespace
+
 void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const void* push,
                         std::uint32_t push_bytes, glm::uvec3 groups) {
     const auto& refl = pipeline.reflection();
@@ -183,33 +202,56 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
         throw Error(fmt::format("pass '{}': {} bytes of push constants given, the shader "
                                 "declares {}",
                                 pipeline.name(), push_bytes, refl.push_constant_bytes));
-    if (binds.size() != refl.bindings.size())
-        throw Error(fmt::format("pass '{}': {} resources bound, the shader declares {}",
-                                pipeline.name(), binds.size(), refl.bindings.size()));
 
     // Fixed storage: recording a dispatch allocates nothing.
     constexpr std::size_t k_max_bindings = 32;
-    if (binds.size() > k_max_bindings)
+    if (refl.bindings.size() > k_max_bindings)
         throw Error(fmt::format("pass '{}': more than {} bindings", pipeline.name(), k_max_bindings));
+    // Every name is resolved and checked before anything is recorded, so a refused dispatch
+    // leaves no barrier or resource state behind. bound[i] binds refl.bindings[i].
+    std::array<const Bind*, k_max_bindings> bound{};
+    for (const Bind& b : binds) {
+        std::size_t index = 0;
+        while (index < refl.bindings.size() && refl.bindings[index].name != b.name) ++index;
+        if (index == refl.bindings.size())
+            throw Error(fmt::format("pass '{}': the shader declares no binding '{}' (it has: {})",
+                                    pipeline.name(), b.name, declared_names(refl)));
+        const BindingInfo& info = refl.bindings[index];
+        if (bound[index])
+            throw Error(fmt::format("pass '{}': binding '{}' is bound twice", pipeline.name(),
+                                    info.name));
+        const bool wants_image = info.kind == BindingKind::storage_image ||
+                                 info.kind == BindingKind::sampled_image;
+        if (wants_image != (b.image != nullptr) || (b.image && b.buffer) ||
+            (!b.image && !b.buffer)) {
+            const char* given = b.image && b.buffer ? "both an image and a buffer"
+                                : b.image           ? "an image"
+                                : b.buffer          ? "a buffer"
+                                                    : "nothing";
+            throw Error(fmt::format("pass '{}': binding '{}' is a {} and needs {}; {} was given",
+                                    pipeline.name(), info.name, kind_name(info.kind),
+                                    wants_image ? "an image" : "a buffer", given));
+        }
+        bound[index] = &b;
+    }
+    std::string unbound;
+    for (std::size_t i = 0; i < refl.bindings.size(); ++i)
+        if (!bound[i]) unbound += (unbound.empty() ? "'" : ", '") + refl.bindings[i].name + "'";
+    if (!unbound.empty())
+        throw Error(fmt::format("pass '{}': nothing bound to the shader's binding(s) {}",
+                                pipeline.name(), unbound));
+
     std::array<VkWriteDescriptorSet, k_max_bindings> writes;
     std::array<VkDescriptorImageInfo, k_max_bindings> image_infos;
     std::array<VkDescriptorBufferInfo, k_max_bindings> buffer_infos;
     std::size_t slot = 0;
     constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-    for (const Bind& b : binds) {
-        const BindingInfo* info = pipeline.binding(b.binding);
-        if (!info)
-            throw Error(fmt::format("pass '{}': binding {} is not declared by the shader",
-                                    pipeline.name(), b.binding));
+    for (std::size_t i = 0; i < refl.bindings.size(); ++i) {
+        const BindingInfo* info = &refl.bindings[i];
+        const Bind& b = *bound[i];
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstBinding = b.binding;
+        w.dstBinding = info->binding;
         w.descriptorCount = 1;
-        const bool wants_image = info->kind == BindingKind::storage_image ||
-                                 info->kind == BindingKind::sampled_image;
-        if (wants_image != (b.image != nullptr) || (b.image && b.buffer) ||
-            (!b.image && !b.buffer))
-            throw Error(fmt::format("pass '{}': binding {} ('{}') needs {}", pipeline.name(),
-                                    b.binding, info->name, wants_image ? "an image" : "a buffer"));
         VkAccessFlags2 access = 0;
         if (info->reads) access |= VK_ACCESS_2_SHADER_READ_BIT;
         if (info->writes) access |= VK_ACCESS_2_SHADER_WRITE_BIT;

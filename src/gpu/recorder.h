@@ -21,8 +21,17 @@
 
 namespace brume::gpu {
 
+// One resource for the shader binding of that reflected name (see BindingInfo::name), e.g.
+// `gpu::Bind{"prev_media", &image}`, `gpu::Bind{"volumes", &buffer}`.
 struct Bind {
-    std::uint32_t binding = 0;
+    Bind() = default;  // binds nothing: a slot of a fixed array filled in later
+    Bind(std::string_view binding_name, Image* bound_image,
+         VkSampler image_sampler = VK_NULL_HANDLE)
+        : name(binding_name), image(bound_image), sampler(image_sampler) {}
+    Bind(std::string_view binding_name, Buffer* bound_buffer)
+        : name(binding_name), buffer(bound_buffer) {}
+
+    std::string_view name;  // must outlive the dispatch call (a literal, in practice)
     Image* image = nullptr;
     Buffer* buffer = nullptr;
     VkSampler sampler = VK_NULL_HANDLE;  // sampled images: the context's linear clamp if null
@@ -35,8 +44,10 @@ public:
     VkCommandBuffer command_buffer() const { return cmd_; }
     Context& context() const { return context_; }
 
-    // Binds every binding the shader declares (an unbound or mis-typed one is an error)
-    // and dispatches `groups` workgroups.
+    // Binds every binding the shader declares, each by its name (a name the shader does not
+    // declare, one bound twice, a declared one left unbound or an image for a buffer or the
+    // reverse is a brume::Error naming the pass and binding) and dispatches `groups`
+    // workgroups.
     void dispatch(Pipeline& pipeline, std::span<const Bind> binds, const void* push,
                   std::uint32_t push_bytes, glm::uvec3 groups);
     void dispatch(Pipeline& pipeline, std::initializer_list<Bind> binds, const void* push,

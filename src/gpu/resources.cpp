@@ -20,8 +20,10 @@ std::uint32_t format_bytes(VkFormat format) {
         case VK_FORMAT_R16_SFLOAT:
         case VK_FORMAT_R16_UNORM:
         case VK_FORMAT_R16_UINT:
-        case VK_FORMAT_R8G8_UNORM: return 2;
+        case VK_FORMAT_R8G8_UNORM:
+        case VK_FORMAT_D16_UNORM: return 2;
         case VK_FORMAT_R32_SFLOAT:
+        case VK_FORMAT_D32_SFLOAT:
         case VK_FORMAT_R32_UINT:
         case VK_FORMAT_R16G16_SFLOAT:
         case VK_FORMAT_R16G16_UNORM:

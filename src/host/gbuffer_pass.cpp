@@ -6,13 +6,13 @@ void record_gbuffer_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& dept
     gpu::ScopedPass pass(rec, "host gbuffer");
     auto& pipeline = rec.context().pipeline("host/gbuffer");
     rec.dispatch(pipeline,
-                 {{0, nullptr, &s.frame_buffer},
-                  {1, &s.terrain_heights},
-                  {2, nullptr, &s.primitive_buffer},
-                  {3, &depth},
-                  {4, &s.normal},
-                  {5, &s.albedo},
-                  {6, &s.motion}},
+                 {{"frame", &s.frame_buffer},
+                  {"terrain_heights", &s.terrain_heights},
+                  {"primitives", &s.primitive_buffer},
+                  {"out_depth", &depth},
+                  {"out_normal", &s.normal},
+                  {"out_albedo", &s.albedo},
+                  {"out_motion", &s.motion}},
                  nullptr, 0, pipeline.groups_for({s.width, s.height, 1}));
 }
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "core/lights.h"
 #include "host/host_state.h"
 #include "scene/camera_path.h"
 
@@ -14,10 +15,10 @@ HostSettings host_settings(Quality quality) {
     // Shadow resolution and ray steps scale together: a ray that stops early leaves holes
     // at grazing angles no matter how fine the shadow map is.
     switch (quality) {
-        case Quality::low: return {256, 96, 64, 150.0f, 2000.0f, 24};  // cascades: 4 x 256^2
-        case Quality::medium: return {384, 128, 96, 250.0f, 3000.0f, 32};
-        case Quality::high: return {512, 192, 128, 400.0f, 4000.0f, 40};
-        case Quality::ultra: return {1024, 256, 160, 600.0f, 6000.0f, 64};
+        case Quality::low: return {256, 96, 64, 150.0f, 2000.0f};  // cascades: 4 x 256^2
+        case Quality::medium: return {384, 128, 96, 250.0f, 3000.0f};
+        case Quality::high: return {512, 192, 128, 400.0f, 4000.0f};
+        case Quality::ultra: return {1024, 256, 160, 600.0f, 6000.0f};
     }
     return {};
 }
@@ -81,12 +82,7 @@ HostSceneData make_host_scene_data(const Scene& scene) {
         d.bounds_min = glm::vec3(-1.0f);
         d.bounds_max = glm::vec3(1.0f);
     }
-    for (const auto& l : scene.lights) {
-        shd::GpuPointLight g{};
-        g.position_range = glm::vec4(l.position, l.range_m);
-        g.intensity = glm::vec4(l.color * l.intensity_cd, l.shadows ? 1.0f : 0.0f);
-        d.lights.push_back(g);
-    }
+    for (const auto& l : scene.lights) d.lights.push_back(core::gpu_point_light(l));
     return d;
 }
 

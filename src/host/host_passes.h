@@ -11,8 +11,9 @@ namespace brume {
 void record_gbuffer_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth);
 // Writes the 4 cascade layers of the sun's shadow map (one sun ray per texel).
 void record_shadow_cascades_pass(gpu::Recorder& rec, HostSceneState& s);
-// Reads the G-buffer and cascades, writes lit HDR colour.
-void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth,
-                          gpu::Image& color);
+// Reads the G-buffer and cascades (and under an atmosphere its tables), writes lit HDR
+// colour.
+void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth, gpu::Image& color,
+                          const AtmosphereTables* atmosphere);
 
 }  // namespace brume

@@ -4,6 +4,7 @@
 
 #include "brume/error.h"
 #include "host/host_passes.h"
+#include "context/volumetrics_state.h"
 #include "host/host_state.h"
 #include "io/image_io.h"
 
@@ -86,15 +87,23 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     s.cascades = make_image(context, "sun shadow cascades", VK_FORMAT_R32_SFLOAT, res, res,
                             shd::BR_CASCADE_COUNT);
     allocate_frame_images(s);
-    if (scene.atmosphere.enabled) {
-        s.atmosphere_luts = std::make_unique<atmosphere::AtmosphereLuts>(
-            context, scene.atmosphere, scene.sun, scene.moon);
-        s.sky_pass = std::make_unique<atmosphere::SkyPass>(context);
-    }
+    // Brume's volumetrics, created as an engine creates them: this host's depth is already
+    // Brume's own convention (reverse-Z infinite, R32_SFLOAT) and its colour RGBA16F.
+    VolumetricsDesc desc;
+    desc.context = &context;
+    desc.quality = scene.quality;
+    desc.width = width;
+    desc.height = height;
+    desc.depth_convention = DepthConvention::reverse_z_infinite;
+    desc.depth_format = VK_FORMAT_R32_SFLOAT;
+    desc.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    s.volumetrics = VolumetricsContext::create(desc);
+    s.fog_volumes = scene.media.volumes;
+    for (std::size_t i = 0; i < s.fog_volumes.size(); ++i)
+        froxel::validate_fog_volume(s.fog_volumes[i], fmt::format("{}: fog volume {}", scene.source, i));
     if (scene.media.height_fog.enabled || !scene.media.volumes.empty() || scene.atmosphere.enabled) {
-        s.froxels = std::make_unique<froxel::FroxelVolume>(context, scene, width, height,
-                                                           froxel::froxel_settings(scene.quality));
-        s.froxels->set_point_lights(s.data.lights);
+        ensure_froxel_volume(s.volumetrics->state());
+        s.froxels = s.volumetrics->state().froxels.get();
     }
 }
 
@@ -122,65 +131,91 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     s.constants = make_frame_constants(s.scene, s.data, s.settings, s.camera, s.previous_camera,
                                        s.width, s.height);
 
-    gpu::Recorder rec(*s.context, cmd, timer);
-    rec.update_buffer(s.frame_buffer, &s.constants, sizeof(s.constants));
-    record_gbuffer_pass(rec, s, depth);
-    record_shadow_cascades_pass(rec, s);
-    // The atmosphere's tables are built once, before the lighting that reads them (the sun
-    // and the atmosphere do not change within a scene here).
-    if (s.atmosphere_luts) s.atmosphere_luts->record_update(rec);
-    record_lighting_pass(rec, s, depth, color);
-    const bool froxels = s.froxels && s.froxels_enabled;
-    const std::uint32_t sky_steps =
-        s.sky_scattering == HostScene::SkyScattering::tables ? 0u : s.settings.sky_steps;
-    // The sky pass starts where the froxel volume (which holds the air in front) ends; the
-    // brute-force march holds the media only, so with it the sky pass keeps all the air.
-    const bool froxel_air = froxels && s.fog_brute_force_steps == 0;
-    const shd::SkyConstants sky =
-        atmosphere::SkyPass::constants(s.constants, s.scene.sun, s.scene.moon, sky_steps,
-                                       froxel_air ? s.froxels->settings().far_m : 0.0f);
-    if (s.atmosphere_luts && s.sky_pass_enabled)
-        s.sky_pass->record(rec, *s.atmosphere_luts, sky, depth, color, s.cascades);
-    if (froxels) {
-        froxel::FroxelFrame f;
-        f.camera = s.camera;
-        f.previous = s.previous_camera;
-        f.history_valid = s.has_previous && !s.froxel_history_reset;
-        f.pre_exposure = io::exposure_scale_from_ev100(s.scene.camera.exposure_ev100);
-        f.previous_pre_exposure = f.pre_exposure;
-        f.frame_index = frame_index;
-        f.time_s = float(frame_index) / s.scene.camera.fps;
-        f.sky = &sky;
-        f.depth = &depth;
-        f.color = &color;
-        f.cascades = &s.cascades;
-        f.atmosphere = s.atmosphere_luts.get();
-        if (s.fog_brute_force_steps > 0) s.froxels->record_brute_force(rec, f, s.fog_brute_force_steps);
-        else s.froxels->record(rec, f);
-        s.froxel_history_reset = false;
+    // The engine's part: G-buffer, shadow cascades, lit colour (under an atmosphere lit
+    // through Brume's tables, brought up to date first).
+    {
+        gpu::Recorder rec(*s.context, cmd, timer);
+        rec.update_buffer(s.frame_buffer, &s.constants, sizeof(s.constants));
+        record_gbuffer_pass(rec, s, depth);
+        record_shadow_cascades_pass(rec, s);
     }
-    for (gpu::Image* target : {targets.depth, targets.color})
-        if (target)
-            rec.release_to_host(*target, targets.final_layout, targets.final_stages,
-                                targets.final_access);
+    AtmosphereTables tables;
+    if (s.scene.atmosphere.enabled) {
+        tables = s.volumetrics->record_atmosphere(cmd, timer, s.scene.atmosphere, s.scene.sun, s.scene.moon);
+        s.atmosphere_luts = s.volumetrics->state().atmosphere_luts.get();
+    }
+    {
+        gpu::Recorder rec(*s.context, cmd, timer);
+        record_lighting_pass(rec, s, depth, color, s.scene.atmosphere.enabled ? &tables : nullptr);
+    }
+
+    // Brume's part, from a frame description as an engine fills it.
+    ShadowCascades& cascades = s.shadow_cascades;
+    cascades.image = &s.cascades;
+    cascades.count = shd::BR_CASCADE_COUNT;
+    cascades.depth = ShadowDepth::reverse;  // light-axis heights: larger is nearer the light
+    cascades.moon = s.constants.cascade_light.w > 0.5f;
+    for (std::uint32_t i = 0; i < shd::BR_CASCADE_COUNT; ++i) {
+        cascades.world_to_clip[i] =
+            shd::cascade_world_to_clip(glm::vec3(s.constants.cascade_light), s.constants.cascade_center[i]);
+        cascades.end_depth_m[i] = s.constants.cascade_far[int(i)];
+    }
+    VolumetricsFrame f;
+    f.command_buffer = cmd;
+    f.timer = timer;
+    f.depth = &depth;
+    f.motion = &s.motion;
+    f.color = &color;
+    f.final_layout = targets.final_layout;
+    f.final_stages = targets.final_stages;
+    f.final_access = targets.final_access;
+    f.camera = {s.camera.view, s.camera.proj, s.camera.jitter_px};
+    f.previous_camera = {s.previous_camera.view, s.previous_camera.proj, s.previous_camera.jitter_px};
+    f.camera_cut = !s.has_previous;
+    f.clock.time_s = double(frame_index) / double(s.scene.camera.fps);
+    f.clock.delta_time_s = 1.0f / s.scene.camera.fps;
+    f.clock.jitter_index = frame_index;
+    f.clock.frame_number = s.frame_number++;
+    f.exposure = io::exposure_scale_from_ev100(s.scene.camera.exposure_ev100);
+    f.previous_exposure = f.exposure;
+    f.sun = s.scene.sun;
+    f.moon = s.scene.moon;
+    f.cascades = cascades;
+    f.point_lights = s.scene.lights;
+    f.media.height_fog = s.scene.media.height_fog;
+    f.media.fog_volumes = s.fog_volumes;
+    f.media.atmosphere = s.scene.atmosphere;
+    f.media.sky_luminance = s.scene.sky_luminance;
+    f.media.ground_luminance = s.scene.ground_luminance;
+    s.volumetrics->set_options(s.options);
+    s.volumetrics->record(f);
+    s.froxels = s.volumetrics->state().froxels.get();
     s.previous_camera = s.camera;
     s.has_previous = true;
 }
 
-void HostScene::set_sky_pass(bool enabled) { state_->sky_pass_enabled = enabled; }
-void HostScene::set_froxel_fog(bool enabled) { state_->froxels_enabled = enabled; }
-void HostScene::reset_history() { state_->froxel_history_reset = true; }
+void HostScene::set_sky_pass(bool enabled) { state_->options.sky = enabled; }
+void HostScene::set_froxel_fog(bool enabled) { state_->options.froxel_fog = enabled; }
+void HostScene::reset_history() { state_->volumetrics->reset_history(); }
 void HostScene::set_fog_brute_force(std::uint32_t steps) {
     if (steps > 65536) throw Error("HostScene::set_fog_brute_force: at most 65536 steps");
-    state_->fog_brute_force_steps = steps;
+    state_->options.fog_brute_force_steps = steps;
 }
 void HostScene::set_fog_volumes(std::span<const MediumVolume> volumes) {
     if (!state_->froxels)
         throw Error("HostScene::set_fog_volumes: the scene has no froxel volume (give it fog, a "
                     "volume or an atmosphere)");
-    state_->froxels->set_fog_volumes(volumes);
+    if (volumes.size() > froxel::k_max_fog_volumes)
+        throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(),
+                                froxel::k_max_fog_volumes));
+    for (std::size_t i = 0; i < volumes.size(); ++i)
+        froxel::validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
+    state_->fog_volumes.assign(volumes.begin(), volumes.end());
 }
-void HostScene::set_sky_scattering(SkyScattering scattering) { state_->sky_scattering = scattering; }
+void HostScene::set_sky_scattering(SkyScattering scattering) {
+    state_->options.sky_scattering =
+        scattering == SkyScattering::tables ? brume::SkyScattering::tables : brume::SkyScattering::marched;
+}
 const CameraState& HostScene::camera() const { return state_->camera; }
 const CameraState& HostScene::previous_camera() const { return state_->previous_camera; }
 const HostSettings& HostScene::settings() const { return state_->settings; }
@@ -195,11 +230,11 @@ gpu::Image& HostScene::color() { return state_->color; }
 gpu::Image& HostScene::sun_visibility() { return state_->sun_visibility; }
 gpu::Image& HostScene::fog_in_scatter() {
     if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no in-scatter AOV");
-    return state_->froxels->aov_in_scatter();
+    return state_->volumetrics->fog_in_scatter();
 }
 gpu::Image& HostScene::fog_transmittance() {
     if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no transmittance AOV");
-    return state_->froxels->aov_transmittance();
+    return state_->volumetrics->fog_transmittance();
 }
 
 }  // namespace brume

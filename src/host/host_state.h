@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "atmosphere/atmosphere_luts.h"
-#include "atmosphere/sky_pass.h"
-#include "froxel/froxel_volume.h"
 #include "brume/host_scene.h"
+#include "brume/volumetrics.h"
+#include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
 #include "scene/terrain.h"
 #include "shared/host_scene.h"
@@ -55,18 +55,16 @@ struct HostSceneState {
     gpu::Image depth, normal, albedo, motion, cascades, color;
     gpu::Image sun_visibility;  // AOV of the lighting pass
 
-    // The atmosphere's tables and sky pass, when the scene has an atmosphere.
-    std::unique_ptr<atmosphere::AtmosphereLuts> atmosphere_luts;
-    std::unique_ptr<atmosphere::SkyPass> sky_pass;
-    bool sky_pass_enabled = true;
-    HostScene::SkyScattering sky_scattering = HostScene::SkyScattering::marched;
-
-    // The froxel volume, when the scene has fog or an atmosphere: the media and the air
-    // between the camera and each pixel, up to 10 km.
-    std::unique_ptr<froxel::FroxelVolume> froxels;
-    bool froxels_enabled = true;
-    bool froxel_history_reset = false;
-    std::uint32_t fog_brute_force_steps = 0;
+    // Brume's volumetrics, fed by this host exactly as an engine feeds it.
+    std::unique_ptr<VolumetricsContext> volumetrics;
+    VolumetricsOptions options;
+    std::vector<MediumVolume> fog_volumes;  // the list each frame hands the context
+    std::uint64_t frame_number = 0;         // recorded frames (the context's ring)
+    // The context's features, for tests and AOVs (null until it has them).
+    atmosphere::AtmosphereLuts* atmosphere_luts = nullptr;
+    froxel::FroxelVolume* froxels = nullptr;
+    // The last frame's cascades as the context was given them.
+    ShadowCascades shadow_cascades;
 
     CameraState camera, previous_camera;
     bool has_previous = false;

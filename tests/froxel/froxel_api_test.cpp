@@ -34,7 +34,7 @@ TEST_F(FroxelApi, InvalidFogVolumesAreRefusedByIndexAndField) {
     HostScene host(ctx(), s, 32, 18);
     const std::vector<MediumVolume> ok = {good_box(), good_box()};
     host.set_fog_volumes(ok);
-    ASSERT_EQ(host.state().froxels->fog_volume_count(), 2u);
+    ASSERT_EQ(host.state().fog_volumes.size(), 2u);
 
     struct Bad {
         const char* field;
@@ -63,7 +63,7 @@ TEST_F(FroxelApi, InvalidFogVolumesAreRefusedByIndexAndField) {
         const std::string message = test::error_message_of([&] { host.set_fog_volumes(list); });
         EXPECT_NE(message.find("fog volume 2"), std::string::npos) << message;
         EXPECT_NE(message.find(b.field), std::string::npos) << b.field << ": " << message;
-        EXPECT_EQ(host.state().froxels->fog_volume_count(), 2u) << "the previous list must stay";
+        EXPECT_EQ(host.state().fog_volumes.size(), 2u) << "the previous list must stay";
     }
     std::vector<MediumVolume> too_many(froxel::k_max_fog_volumes + 1, good_box());
     const std::string message = test::error_message_of([&] { host.set_fog_volumes(too_many); });

@@ -7,6 +7,7 @@
 
 #include "brume/host_scene.h"
 #include "froxel/froxel_cpu.h"
+#include "context/volumetrics_state.h"
 #include "host/host_state.h"
 #include "io/gpu_readback.h"
 #include "support/gpu_fixture.h"
@@ -95,7 +96,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     shd::FroxelCpu cpu;
     cpu.froxel = fv.constants();
     ASSERT_LT(cpu.froxel.prev_camera_position.w, 0.5f) << "the first frame must not use history";
-    cpu.sky = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, 0u, 0.0f);
+    cpu.sky = st.volumetrics->state().sky;
     for (const auto& v : scene.media.volumes) cpu.volumes.push_back(froxel::make_gpu_fog_volume(v));
     cpu.bins = froxel::bin_fog_volumes(cpu.volumes, cpu.froxel, st.camera.view_proj);
     ASSERT_EQ(cpu.froxel.bins.x, cpu.bins.bin_size);

@@ -3,6 +3,7 @@
 // the binding API is an error, not undefined behaviour.
 #include <cstring>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "brume/error.h"
@@ -10,9 +11,13 @@
 #include "gpu/recorder.h"
 #include "io/gpu_readback.h"
 #include "support/gpu_fixture.h"
+#include "support/test_files.h"
 
 namespace brume::gpu {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct ProbePush {
     glm::mat4 unused_matrix;
@@ -39,13 +44,13 @@ protected:
         push.count = count;
         auto& p = ctx().pipeline("tests/reflect_probe");
         rec.dispatch(p,
-                     {{0, nullptr, &params},
-                      {1, nullptr, &in},
-                      {2, nullptr, &out},
-                      {3, &src},
-                      {4, &dst},
-                      {5, &sampled},
-                      {6, &rw}},
+                     {{"params", &params},
+                      {"input_buffer", &in},
+                      {"output_buffer", &out},
+                      {"in_image", &src},
+                      {"out_image", &dst},
+                      {"sampled", &sampled},
+                      {"read_write_image", &rw}},
                      &push, 84, p.groups_for({dst.desc().width, dst.desc().height, 1}));
     }
 };
@@ -97,12 +102,18 @@ TEST_F(RecorderTest, MisuseIsAnError) {
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         Recorder rec(ctx(), cmd);
         // Too few bindings.
-        EXPECT_THROW(rec.dispatch(p, {{0, nullptr, &buf}}, &push, 84, {1, 1, 1}), Error);
+        EXPECT_THROW(rec.dispatch(p, {{"input_buffer", &buf}}, &push, 84, {1, 1, 1}), Error);
         // Wrong push-constant size.
         EXPECT_THROW(rec.dispatch(p, {}, &push, 16, {1, 1, 1}), Error);
         // An image where the shader declares a buffer.
         EXPECT_THROW(rec.dispatch(p,
-                                  {{0, &a}, {1, &a}, {2, &a}, {3, &a}, {4, &a}, {5, &a}, {6, &a}},
+                                  {{"params", &a},
+                                   {"input_buffer", &a},
+                                   {"output_buffer", &a},
+                                   {"in_image", &a},
+                                   {"out_image", &a},
+                                   {"sampled", &a},
+                                   {"read_write_image", &a}},
                                   &push, 84, {1, 1, 1}),
                      Error);
     });
@@ -112,6 +123,117 @@ TEST_F(RecorderTest, MisuseIsAnError) {
     huge.name = "huge";
     huge.width = 1u << 20;
     EXPECT_THROW(Image::create(ctx(), huge), Error);
+}
+
+// Resources for every binding of tests/reflect_probe, bound by name; each test below spoils
+// one of them and checks that the refusal names the pass and the binding at fault.
+class RecorderBindingTest : public RecorderTest {
+protected:
+    void SetUp() override {
+        RecorderTest::SetUp();
+        params = Buffer::create(ctx(), "params", 16, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+        in = Buffer::create(ctx(), "in", 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        out = Buffer::create(ctx(), "out", 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        src = make("src", VK_FORMAT_R32G32B32A32_SFLOAT, 4, 4);
+        dst = make("dst", VK_FORMAT_R32G32B32A32_SFLOAT, 4, 4);
+        sampled = make("sampled", VK_FORMAT_R32G32B32A32_SFLOAT, 4, 4);
+        rw = make("rw", VK_FORMAT_R32_SFLOAT, 4, 4);
+    }
+    // The message of the error the dispatch with `binds` raises while recording.
+    std::string refusal(std::initializer_list<Bind> binds) {
+        std::string message;
+        test::submit_and_wait([&](VkCommandBuffer cmd) {
+            Recorder rec(ctx(), cmd);
+            ProbePush push{};
+            auto& p = ctx().pipeline("tests/reflect_probe");
+            message = test::error_message_of([&] { rec.dispatch(p, binds, &push, 84, {1, 1, 1}); });
+        });
+        return message;
+    }
+    Buffer params, in, out;
+    Image src, dst, sampled, rw;
+};
+
+TEST_F(RecorderBindingTest, MisspeltNameIsRefusedNamingThePassAndTheName) {
+    const std::string msg = refusal({{"params", &params},
+                                     {"input_buffer", &in},
+                                     {"output_buffer", &out},
+                                     {"in_imgae", &src},
+                                     {"out_image", &dst},
+                                     {"sampled", &sampled},
+                                     {"read_write_image", &rw}});
+    EXPECT_THAT(msg, HasSubstr("tests/reflect_probe"));
+    EXPECT_THAT(msg, HasSubstr("'in_imgae'"));
+    // The names the shader does declare, to spot the right one.
+    EXPECT_THAT(msg, HasSubstr("params, input_buffer, output_buffer, in_image, out_image, "
+                               "sampled, read_write_image"));
+}
+
+TEST_F(RecorderBindingTest, MissingBindingIsRefusedNamingIt) {
+    const std::string msg = refusal({{"params", &params},
+                                     {"input_buffer", &in},
+                                     {"output_buffer", &out},
+                                     {"in_image", &src},
+                                     {"out_image", &dst},
+                                     {"read_write_image", &rw}});
+    EXPECT_THAT(msg, HasSubstr("tests/reflect_probe"));
+    EXPECT_THAT(msg, HasSubstr("'sampled'"));
+    EXPECT_THAT(msg, Not(HasSubstr("'in_image'")));
+}
+
+TEST_F(RecorderBindingTest, NameBoundTwiceIsRefused) {
+    const std::string msg = refusal({{"params", &params},
+                                     {"input_buffer", &in},
+                                     {"output_buffer", &out},
+                                     {"in_image", &src},
+                                     {"out_image", &dst},
+                                     {"sampled", &sampled},
+                                     {"in_image", &rw}});
+    EXPECT_THAT(msg, HasSubstr("tests/reflect_probe"));
+    EXPECT_THAT(msg, HasSubstr("'in_image' is bound twice"));
+}
+
+TEST_F(RecorderBindingTest, ImageAndBufferSwappedIsRefusedNamingTheBinding) {
+    // The first binding in the call is checked first: a buffer where an image is declared.
+    std::string msg = refusal({{"in_image", &in},
+                               {"input_buffer", &src},
+                               {"params", &params},
+                               {"output_buffer", &out},
+                               {"out_image", &dst},
+                               {"sampled", &sampled},
+                               {"read_write_image", &rw}});
+    EXPECT_THAT(msg, HasSubstr("tests/reflect_probe"));
+    EXPECT_THAT(msg, HasSubstr("'in_image' is a storage image and needs an image; a buffer"));
+    msg = refusal({{"input_buffer", &src},
+                   {"in_image", &in},
+                   {"params", &params},
+                   {"output_buffer", &out},
+                   {"out_image", &dst},
+                   {"sampled", &sampled},
+                   {"read_write_image", &rw}});
+    EXPECT_THAT(msg, HasSubstr("'input_buffer' is a storage buffer and needs a buffer; an image"));
+}
+
+TEST_F(RecorderBindingTest, EveryBindingByNameInAnyOrderIsAccepted) {
+    test::submit_and_wait([&](VkCommandBuffer cmd) {
+        Recorder rec(ctx(), cmd);
+        ProbePush push{};
+        auto& p = ctx().pipeline("tests/reflect_probe");
+        EXPECT_NO_THROW(rec.dispatch(p,
+                                     {{"read_write_image", &rw},
+                                      {"sampled", &sampled},
+                                      {"out_image", &dst},
+                                      {"in_image", &src},
+                                      {"output_buffer", &out},
+                                      {"input_buffer", &in},
+                                      {"params", &params}},
+                                     &push, 84, {1, 1, 1}));
+    });
+    auto& p = ctx().pipeline("tests/reflect_probe");
+    ASSERT_NE(p.binding("sampled"), nullptr);
+    EXPECT_EQ(p.binding("sampled")->binding, 5u);
+    EXPECT_EQ(p.binding("sampled")->kind, BindingKind::sampled_image);
+    EXPECT_EQ(p.binding("no_such_binding"), nullptr);
 }
 
 TEST_F(RecorderTest, TimerMeasuresPassesAndMemoryIsReported) {
@@ -182,10 +304,16 @@ TEST_F(VolumeTest, ThreeDimensionalImageWriteThenSample) {
             Recorder rec(ctx(), cmd);
             // Mode 0 writes `volume`; mode 1 samples it (storage write -> sampled read).
             std::uint32_t mode = 0;
-            rec.dispatch_over(p, {{0, &volume}, {1, &unused, nullptr, sampler}, {2, nullptr, &samples}},
+            rec.dispatch_over(p,
+                              {{"volume_out", &volume},
+                               {"volume_in", &unused, sampler},
+                               {"samples", &samples}},
                               mode, {6, 5, 7});
             mode = 1;
-            rec.dispatch_over(p, {{0, &unused}, {1, &volume, nullptr, sampler}, {2, nullptr, &samples}},
+            rec.dispatch_over(p,
+                              {{"volume_out", &unused},
+                               {"volume_in", &volume, sampler},
+                               {"samples", &samples}},
                               mode, {6, 5, 7});
         });
         const auto bytes = readback_buffer(ctx(), samples);

@@ -37,7 +37,7 @@ TEST_F(MathsProbe, GpuMatchesCpu) {
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(ctx, cmd);
         auto& p = ctx.pipeline("tests/maths_probe");
-        rec.dispatch_over(p, {{0, nullptr, &in}, {1, nullptr, &out}}, n, {n, 1, 1});
+        rec.dispatch_over(p, {{"inputs", &in}, {"outputs", &out}}, n, {n, 1, 1});
     });
     const auto bytes = gpu::readback_buffer(ctx, out);
     std::vector<glm::vec4> gpu(n);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "brume/host_scene.h"
+#include "context/volumetrics_state.h"
 #include "host/host_state.h"
 #include "io/gpu_readback.h"
 #include "scene/scene_file.h"
@@ -63,9 +64,10 @@ void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering sca
     shd::AtmosphereCpu cpu;
     tables.attach(cpu);
     cpu.cascade_texels = &cascades;
-    const std::uint32_t steps = f.host->settings().sky_steps;
-    const shd::SkyConstants k =
-        atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, marched ? steps : 0u);
+    // The constants the context recorded with: marched steps by quality, or 0 for the tables.
+    const shd::SkyConstants k = st.volumetrics->state().sky;
+    const std::uint32_t steps = sky_march_steps(scene.quality);
+    ASSERT_EQ(std::uint32_t(k.cascade_params.z), marched ? steps : 0u);
     cpu.sky = k;
     const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
     std::size_t sky = 0, opaque = 0;
@@ -175,7 +177,8 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
     shd::AtmosphereCpu cpu;
     tables.attach(cpu);
     cpu.cascade_texels = &cascades;
-    cpu.sky = atmosphere::SkyPass::constants(st.constants, scene.sun, scene.moon, 0u);
+    cpu.sky = st.volumetrics->state().sky;
+    cpu.sky.cascade_params.z = 0.0f;  // sky pixels from the tables (only opaque ones are checked)
     const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
     std::size_t opaque = 0;
     float worst = 0.0f;

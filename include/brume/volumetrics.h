@@ -1,0 +1,209 @@
+// Brume's engine-facing API: one volumetrics context, created once from a gpu::Context
+// with what does not change per frame (quality, output size, formats, the depth
+// convention), and recorded each frame into the engine's own command buffer from a frame
+// description that carries everything an engine has: its depth, HDR colour, shadow
+// cascades, camera (this frame's and the last), lights, media and atmosphere. The shape
+// follows AMD FidelityFX: a context description plus a per-frame dispatch description.
+//
+// Brume never owns the engine's images: it wraps them (gpu::Image::adopt), reads and
+// writes them inside the command buffer it is given, and hands them back in the layout the
+// frame asks for. Everything it allocates itself appears in gpu::Context::memory_report().
+// docs/integration.md walks through a complete minimal integration.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include "brume/gpu.h"
+#include "brume/gpu_resources.h"
+#include "brume/gpu_timer.h"
+#include "brume/scene.h"
+
+namespace brume {
+
+// How the engine's depth buffer maps view distance to device depth (Vulkan clip space,
+// depth in [0, 1]). Brume converts it once per frame to its own (reverse-Z infinite).
+enum class DepthConvention : std::uint32_t {
+    reverse_z_infinite,  // 1 at the near plane, 0 at infinity (the clear value: no surface)
+    reverse_z_finite,    // 1 at the near plane, 0 at the far plane (the clear value)
+    forward_z,           // 0 at the near plane, 1 at the far plane (the clear value)
+};
+
+// Where the fog, sky and aerial perspective go.
+enum class ColorOutput : std::uint32_t {
+    in_place,  // composited over the engine's HDR colour, which is read and written
+    separate,  // the engine's colour is only read; the composite is written to `output`
+};
+
+// Which way an engine's shadow map stores depth along its light.
+enum class ShadowDepth : std::uint32_t {
+    forward,  // smaller is nearer the light (a forward-Z light projection)
+    reverse,  // larger is nearer the light (reverse-Z; Brume's own light-axis heights)
+};
+
+struct VolumetricsDesc {
+    gpu::Context* context = nullptr;
+    Quality quality = Quality::high;  // froxel size and slices, march steps: never code paths
+    std::uint32_t width = 0, height = 0;  // the engine's render resolution
+    DepthConvention depth_convention = DepthConvention::reverse_z_infinite;
+    // The engine's depth image, sampled: D32_SFLOAT or D16_UNORM (read through the depth
+    // aspect), or R32_SFLOAT.
+    VkFormat depth_format = VK_FORMAT_D32_SFLOAT;
+    // The engine's HDR colour: R16G16B16A16_SFLOAT with storage usage (and `output` too).
+    VkFormat color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    ColorOutput color_output = ColorOutput::in_place;
+};
+
+// The engine's camera. Vulkan clip space (x right, y down, depth in [0, 1]), a right-handed
+// view looking down -Z; `projection` is perspective (clip.w = -view_z) in the context's
+// depth convention and unjittered: the sub-pixel jitter comes apart, in pixels (the point
+// an unjittered projection puts at pixel x is drawn at x + jitter_px.x).
+struct CameraMatrices {
+    glm::mat4 view{1.0f};
+    glm::mat4 projection{1.0f};
+    glm::vec2 jitter_px{0.0f};
+};
+
+// The engine's directional-light shadow cascades (the sun's, or the moon's at night).
+struct ShadowCascades {
+    // A 2D array image with one layer per cascade, sampled (depth formats through their
+    // depth aspect, or R32_SFLOAT); null: the light is unshadowed by the scene.
+    gpu::Image* image = nullptr;
+    std::uint32_t count = 0;  // 1 to 4 layers in use
+    // World -> the cascade's clip space: x, y in [-1, 1] across its map (Vulkan's
+    // orientation: row 0 at y = -1), z / w the depth the map stores. Orthographic or not.
+    std::array<glm::mat4, 4> world_to_clip{};
+    // View-axis depth (m) where each cascade ends, increasing: a point belongs to the first
+    // cascade whose end lies beyond it; beyond the last it is lit.
+    std::array<float, 4> end_depth_m{};
+    ShadowDepth depth = ShadowDepth::forward;
+    bool moon = false;  // the cascades follow the moon (at night) rather than the sun
+};
+
+// Brume's three clocks, kept apart: scene time drives animation (scrolling textures),
+// the jitter index the sub-pixel and froxel jitter sequences, and the frame number the
+// frames-in-flight ring (it must grow by one each recorded frame).
+struct FrameClock {
+    double time_s = 0.0;
+    float delta_time_s = 0.0f;
+    std::uint32_t jitter_index = 0;
+    std::uint64_t frame_number = 0;
+};
+
+// What fills the space the frame describes.
+struct FrameMedia {
+    HeightFogDesc height_fog;
+    // The injected fog volumes of this frame (at most 4096; a VFX system's list). Density
+    // textures are shared by pointer; a new set of textures is uploaded in the frame.
+    std::span<const MediumVolume> fog_volumes;
+    // The atmosphere (aerial perspective and sky); disabled: none.
+    AtmosphereDesc atmosphere;
+    // The ambient light of fog without an atmosphere (cd/m^2, constant per hemisphere).
+    glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};
+};
+
+struct VolumetricsFrame {
+    VkCommandBuffer command_buffer = VK_NULL_HANDLE;  // recording, on the context's queue family
+    gpu::GpuTimer* timer = nullptr;                   // optional: GPU time per pass
+
+    gpu::Image* depth = nullptr;    // the engine's depth, in the context's convention and format
+    gpu::Image* motion = nullptr;   // optional: RG16F pixels to the previous frame (unused yet)
+    gpu::Image* color = nullptr;    // the engine's HDR colour
+    gpu::Image* output = nullptr;   // ColorOutput::separate: where the composite goes
+    // The engine's images are handed back in this layout, visible to these stages and
+    // accesses of its next work.
+    VkImageLayout final_layout = VK_IMAGE_LAYOUT_GENERAL;
+    VkPipelineStageFlags2 final_stages = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkAccessFlags2 final_access = VK_ACCESS_2_MEMORY_READ_BIT;
+
+    CameraMatrices camera;
+    CameraMatrices previous_camera;  // last frame's; ignored when camera_cut
+    bool camera_cut = false;         // no history is used (a cut, a teleport, the first frame)
+    FrameClock clock;
+    // The colour's pre-exposure (radiance x exposure = the value stored), this frame's and
+    // the last's: Brume's intermediates are kept pre-exposed so half floats hold them.
+    float exposure = 1.0f, previous_exposure = 1.0f;
+
+    SunDesc sun;
+    MoonDesc moon;
+    ShadowCascades cascades;
+    std::span<const PointLight> point_lights;  // at most SceneLimits::max_point_lights
+    FrameMedia media;
+};
+
+// How the sky pass lights sky pixels: marched per pixel with the exact sun-view azimuth
+// (the default), or from the atmosphere's 3D tables, which hold the mean over azimuths
+// (Elek 2009): cheaper, but 10% off towards a sun 5 degrees up and 3x in twilight.
+enum class SkyScattering : std::uint32_t { marched, tables };
+
+// Switches a host may flip between frames (quality presets live in VolumetricsDesc).
+struct VolumetricsOptions {
+    bool sky = true;            // the sky pass (sky pixels, and aerial perspective beyond fog)
+    bool froxel_fog = true;     // the froxel volume (fog and the air in front, up to 10 km)
+    SkyScattering sky_scattering = SkyScattering::marched;
+    // > 0: the media ray marched per pixel in that many steps instead of the froxel volume
+    // (the benchmarks' yardstick; the air stays the sky pass's). At most 65536.
+    std::uint32_t fog_brute_force_steps = 0;
+};
+
+// The atmosphere's tables for the engine's own lighting of surfaces: the transmittance
+// (the sun's and moon's colour through the air, shared/atmosphere.h's parameterisation) and
+// the sky irradiance, with the parameter block that reads them.
+struct AtmosphereTables {
+    gpu::Buffer* parameters = nullptr;    // shared/atmosphere.h's AtmosphereParams (uniform)
+    gpu::Image* transmittance = nullptr;  // RGBA32F, sampled
+    gpu::Image* sky_irradiance = nullptr; // RGBA32F, sampled
+};
+
+// Steps per sky pixel and light of the marched sky at a quality preset.
+std::uint32_t sky_march_steps(Quality quality);
+
+struct VolumetricsState;
+
+class VolumetricsContext {
+public:
+    // Throws brume::Error naming the field for a description it cannot serve.
+    static std::unique_ptr<VolumetricsContext> create(const VolumetricsDesc& desc);
+    ~VolumetricsContext();
+    VolumetricsContext(const VolumetricsContext&) = delete;
+    VolumetricsContext& operator=(const VolumetricsContext&) = delete;
+
+    // Records the frame's passes into frame.command_buffer. The frame is checked first:
+    // a missing or mis-sized image, a wrong format, a depth convention the projection
+    // contradicts, a singular or non-finite camera, non-finite cascade matrices or bad
+    // media are refused with brume::Error naming the field, and nothing is recorded.
+    void record(const VolumetricsFrame& frame);
+
+    // Brings the atmosphere's tables up to date (a no-op when the atmosphere, sun and moon
+    // are those of the last update) in `cmd`, and returns them for the engine's lighting
+    // that runs before record(). record() does the same itself.
+    AtmosphereTables record_atmosphere(VkCommandBuffer cmd, gpu::GpuTimer* timer, const AtmosphereDesc& atmosphere,
+                                       const SunDesc& sun, const MoonDesc& moon);
+
+    // The next frame uses no history, as after frame.camera_cut.
+    void reset_history();
+
+    void set_options(const VolumetricsOptions& options);
+    const VolumetricsOptions& options() const;
+    const VolumetricsDesc& desc() const;
+
+    // Per pixel, after a recorded frame with the froxel volume: rgb the light the fog and
+    // air add in front of each pixel (cd/m^2), a its froxel slice; rgb the transmittance.
+    // Throws brume::Error before the first such frame.
+    gpu::Image& fog_in_scatter();
+    gpu::Image& fog_transmittance();
+
+    VolumetricsState& state() { return *state_; }
+
+private:
+    VolumetricsContext();
+    std::unique_ptr<VolumetricsState> state_;
+};
+
+}  // namespace brume

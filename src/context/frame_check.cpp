@@ -1,0 +1,208 @@
+#include "context/frame_check.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "brume/error.h"
+
+namespace brume {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& field, const std::string& why) {
+    throw Error(fmt::format("{}: {}", field, why));
+}
+
+bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+const char* format_name(VkFormat f) {
+    switch (f) {
+        case VK_FORMAT_D32_SFLOAT: return "D32_SFLOAT";
+        case VK_FORMAT_D16_UNORM: return "D16_UNORM";
+        case VK_FORMAT_R32_SFLOAT: return "R32_SFLOAT";
+        case VK_FORMAT_R16G16B16A16_SFLOAT: return "R16G16B16A16_SFLOAT";
+        case VK_FORMAT_R16G16_SFLOAT: return "R16G16_SFLOAT";
+        case VK_FORMAT_R32G32_SFLOAT: return "R32G32_SFLOAT";
+        default: return nullptr;
+    }
+}
+
+std::string describe(VkFormat f) {
+    const char* name = format_name(f);
+    return name ? std::string(name) : fmt::format("VkFormat {}", int(f));
+}
+
+void check_image(const VolumetricsDesc& desc, const gpu::Image* image, const std::string& field, VkFormat format) {
+    if (!image) fail(field, "missing");
+    if (!*image) fail(field, "not a created image");
+    const gpu::ImageDesc& d = image->desc();
+    if (d.kind != gpu::ImageKind::image2d || d.layers != 1) fail(field, "must be a 2D image of one layer");
+    if (d.width != desc.width || d.height != desc.height)
+        fail(field, fmt::format("is {}x{}, the context renders {}x{}", d.width, d.height, desc.width, desc.height));
+    if (d.format != format)
+        fail(field, fmt::format("is {}, the context was created for {}", describe(d.format), describe(format)));
+}
+
+void check_light(const glm::vec3& direction, const glm::vec3& color, float illuminance, const std::string& field) {
+    if (!finite3(direction) || !(glm::length(direction) > 0.0f)) fail(field + ".direction", "must be finite and not zero");
+    if (!finite3(color) || color.x < 0.0f || color.y < 0.0f || color.z < 0.0f)
+        fail(field + ".color", "must be finite and not negative");
+    if (!std::isfinite(illuminance) || illuminance < 0.0f) fail(field + ".illuminance_lux", "must be finite and not negative");
+}
+
+}  // namespace
+
+void check_context_desc(const VolumetricsDesc& desc) {
+    if (!desc.context) fail("VolumetricsDesc.context", "missing (a gpu::Context)");
+    if (desc.width == 0 || desc.height == 0 || desc.width > SceneLimits::max_width ||
+        desc.height > SceneLimits::max_height || std::uint64_t(desc.width) * desc.height > SceneLimits::max_pixels)
+        fail("VolumetricsDesc.width/height", fmt::format("{}x{} is outside 1x1 .. {}x{} ({} pixels at most)", desc.width,
+                                                         desc.height, SceneLimits::max_width, SceneLimits::max_height,
+                                                         SceneLimits::max_pixels));
+    if (std::uint32_t(desc.quality) > std::uint32_t(Quality::ultra)) fail("VolumetricsDesc.quality", "unknown preset");
+    if (std::uint32_t(desc.depth_convention) > std::uint32_t(DepthConvention::forward_z))
+        fail("VolumetricsDesc.depth_convention", "unknown convention");
+    if (desc.depth_format != VK_FORMAT_D32_SFLOAT && desc.depth_format != VK_FORMAT_D16_UNORM &&
+        desc.depth_format != VK_FORMAT_R32_SFLOAT)
+        fail("VolumetricsDesc.depth_format",
+             fmt::format("{} is not supported (D32_SFLOAT, D16_UNORM or R32_SFLOAT)", describe(desc.depth_format)));
+    if (desc.color_format != VK_FORMAT_R16G16B16A16_SFLOAT)
+        fail("VolumetricsDesc.color_format",
+             fmt::format("{} is not supported (R16G16B16A16_SFLOAT)", describe(desc.color_format)));
+    if (std::uint32_t(desc.color_output) > std::uint32_t(ColorOutput::separate))
+        fail("VolumetricsDesc.color_output", "unknown mode");
+}
+
+void check_frame(const VolumetricsDesc& desc, const VolumetricsFrame& frame) {
+    if (frame.command_buffer == VK_NULL_HANDLE) fail("frame.command_buffer", "missing");
+    check_image(desc, frame.depth, "frame.depth", desc.depth_format);
+    check_image(desc, frame.color, "frame.color", desc.color_format);
+    if (desc.color_output == ColorOutput::separate) {
+        check_image(desc, frame.output, "frame.output", desc.color_format);
+        if (frame.output == frame.color) fail("frame.output", "is frame.color; ColorOutput::separate needs its own image");
+    } else if (frame.output) {
+        fail("frame.output", "set, but the context composites in place (ColorOutput::in_place)");
+    }
+    if (frame.motion) {
+        if (!*frame.motion) fail("frame.motion", "not a created image");
+        const gpu::ImageDesc& m = frame.motion->desc();
+        if (m.width != desc.width || m.height != desc.height)
+            fail("frame.motion", fmt::format("is {}x{}, the context renders {}x{}", m.width, m.height, desc.width, desc.height));
+        if (m.format != VK_FORMAT_R16G16_SFLOAT && m.format != VK_FORMAT_R32G32_SFLOAT)
+            fail("frame.motion", fmt::format("is {}; motion vectors are R16G16_SFLOAT or R32G32_SFLOAT", describe(m.format)));
+    }
+    if (!(frame.exposure > 0.0f) || !std::isfinite(frame.exposure)) fail("frame.exposure", "must be positive and finite");
+    if (!(frame.previous_exposure > 0.0f) || !std::isfinite(frame.previous_exposure))
+        fail("frame.previous_exposure", "must be positive and finite");
+    if (!std::isfinite(frame.clock.time_s)) fail("frame.clock.time_s", "not finite");
+    if (!std::isfinite(frame.clock.delta_time_s) || frame.clock.delta_time_s < 0.0f)
+        fail("frame.clock.delta_time_s", "must be finite and not negative");
+
+    check_light(frame.sun.direction, frame.sun.color, frame.sun.illuminance_lux, "frame.sun");
+    if (!(frame.sun.angular_radius_deg > 0.0f && frame.sun.angular_radius_deg < 90.0f))
+        fail("frame.sun.angular_radius_deg", "must lie in (0, 90)");
+    if (frame.moon.enabled || frame.cascades.moon) {
+        check_light(frame.moon.direction, frame.moon.color, frame.moon.illuminance_lux, "frame.moon");
+        if (!(frame.moon.angular_radius_deg > 0.0f && frame.moon.angular_radius_deg < 90.0f))
+            fail("frame.moon.angular_radius_deg", "must lie in (0, 90)");
+    }
+
+    const ShadowCascades& c = frame.cascades;
+    if (!c.image) {
+        if (c.count != 0) fail("frame.cascades.count", fmt::format("{} cascades but no image", c.count));
+    } else {
+        if (!*c.image) fail("frame.cascades.image", "not a created image");
+        const gpu::ImageDesc& d = c.image->desc();
+        if (d.kind != gpu::ImageKind::image2d_array && !(d.kind == gpu::ImageKind::image2d && d.layers == 1))
+            fail("frame.cascades.image", "must be a 2D array image (one layer per cascade)");
+        if (d.format != VK_FORMAT_D32_SFLOAT && d.format != VK_FORMAT_D16_UNORM && d.format != VK_FORMAT_R32_SFLOAT)
+            fail("frame.cascades.image", fmt::format("is {} (D32_SFLOAT, D16_UNORM or R32_SFLOAT)", describe(d.format)));
+        if (c.count == 0 || c.count > 4 || c.count > d.layers)
+            fail("frame.cascades.count", fmt::format("{} with an image of {} layers (1 to 4, at most the layers)", c.count,
+                                                     d.layers));
+        float previous_end = 0.0f;
+        for (std::uint32_t i = 0; i < c.count; ++i) {
+            const std::string field = fmt::format("frame.cascades.world_to_clip[{}]", i);
+            const glm::mat4& m = c.world_to_clip[i];
+            if (!finite(m)) fail(field, "not finite");
+            const float x = glm::length(glm::vec3(m[0][0], m[1][0], m[2][0]));
+            const float y = glm::length(glm::vec3(m[0][1], m[1][1], m[2][1]));
+            const float z = glm::length(glm::vec3(m[0][2], m[1][2], m[2][2]));
+            if (!(x > 0.0f && y > 0.0f && z > 0.0f) || !(std::abs(glm::determinant(m)) > 0.0f))
+                fail(field, "singular (it must map world space onto the map and a depth along the light)");
+            const float end = c.end_depth_m[i];
+            if (!std::isfinite(end) || !(end > previous_end))
+                fail(fmt::format("frame.cascades.end_depth_m[{}]", i), "must be finite, positive and increasing");
+            previous_end = end;
+        }
+    }
+
+    if (frame.point_lights.size() > SceneLimits::max_point_lights)
+        fail("frame.point_lights", fmt::format("{} lights, at most {}", frame.point_lights.size(), SceneLimits::max_point_lights));
+    for (std::size_t i = 0; i < frame.point_lights.size(); ++i) {
+        const PointLight& l = frame.point_lights[i];
+        const std::string field = fmt::format("frame.point_lights[{}]", i);
+        if (!finite3(l.position)) fail(field + ".position", "not finite");
+        if (!finite3(l.color) || l.color.x < 0.0f || l.color.y < 0.0f || l.color.z < 0.0f)
+            fail(field + ".color", "must be finite and not negative");
+        if (!std::isfinite(l.intensity_cd) || l.intensity_cd < 0.0f)
+            fail(field + ".intensity_cd", "must be finite and not negative");
+        if (!std::isfinite(l.range_m) || !(l.range_m > 0.0f)) fail(field + ".range_m", "must be positive and finite");
+    }
+
+    const HeightFogDesc& fog = frame.media.height_fog;
+    if (fog.enabled) {
+        if (!std::isfinite(fog.density_per_m) || fog.density_per_m < 0.0f)
+            fail("frame.media.height_fog.density_per_m", "must be finite and not negative");
+        if (!std::isfinite(fog.falloff_per_m) || fog.falloff_per_m < 0.0f)
+            fail("frame.media.height_fog.falloff_per_m", "must be finite and not negative");
+        if (!std::isfinite(fog.base_height_m)) fail("frame.media.height_fog.base_height_m", "not finite");
+        if (!finite3(fog.albedo) || glm::any(glm::lessThan(fog.albedo, glm::vec3(0.0f))) ||
+            glm::any(glm::greaterThan(fog.albedo, glm::vec3(1.0f))))
+            fail("frame.media.height_fog.albedo", "must lie in [0, 1]");
+        for (float g : {fog.phase.g0, fog.phase.g1})
+            if (!(g > -1.0f && g < 1.0f)) fail("frame.media.height_fog.phase", "g must lie in (-1, 1)");
+        if (!(fog.phase.w >= 0.0f && fog.phase.w <= 1.0f))
+            fail("frame.media.height_fog.phase", "the lobe weight must lie in [0, 1]");
+    }
+    for (const auto& [v, name] : {std::pair{frame.media.sky_luminance, "sky_luminance"},
+                                  std::pair{frame.media.ground_luminance, "ground_luminance"}})
+        if (!finite3(v) || v.x < 0.0f || v.y < 0.0f || v.z < 0.0f)
+            fail(fmt::format("frame.media.{}", name), "must be finite and not negative");
+
+    const AtmosphereDesc& a = frame.media.atmosphere;
+    if (a.enabled) {
+        const std::string f = "frame.media.atmosphere";
+        if (!std::isfinite(a.bottom_radius_m) || !(a.bottom_radius_m > 0.0) || !std::isfinite(a.top_radius_m) ||
+            !(a.top_radius_m > a.bottom_radius_m))
+            fail(f + ".top_radius_m", "the radii must be finite with top > bottom > 0");
+        for (const auto& [v, name] : {std::pair{a.rayleigh_scattering, "rayleigh_scattering"},
+                                      std::pair{a.mie_scattering, "mie_scattering"},
+                                      std::pair{a.mie_extinction, "mie_extinction"},
+                                      std::pair{a.ozone_absorption, "ozone_absorption"},
+                                      std::pair{a.ground_albedo, "ground_albedo"}})
+            if (!finite3(v) || v.x < 0.0f || v.y < 0.0f || v.z < 0.0f)
+                fail(fmt::format("{}.{}", f, name), "must be finite and not negative");
+        if (glm::any(glm::lessThan(a.mie_extinction, a.mie_scattering)))
+            fail(f + ".mie_extinction", "must not be below the Mie scattering");
+        for (const auto& [v, name] : {std::pair{a.rayleigh_scale_height_m, "rayleigh_scale_height_m"},
+                                      std::pair{a.mie_scale_height_m, "mie_scale_height_m"},
+                                      std::pair{a.ozone_half_width_m, "ozone_half_width_m"}})
+            if (!std::isfinite(v) || !(v > 0.0f)) fail(fmt::format("{}.{}", f, name), "must be positive and finite");
+        if (!(a.mie_g > -1.0f && a.mie_g < 1.0f)) fail(f + ".mie_g", "must lie in (-1, 1)");
+        if (!std::isfinite(a.ozone_peak_altitude_m)) fail(f + ".ozone_peak_altitude_m", "not finite");
+        // An observer may be above the atmosphere, never inside the planet.
+        if (!std::isfinite(a.origin_altitude_m) || !(double(a.origin_altitude_m) > -a.bottom_radius_m))
+            fail(f + ".origin_altitude_m", "must be finite and above the planet's centre");
+    }
+}
+
+}  // namespace brume

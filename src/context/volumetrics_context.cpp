@@ -1,0 +1,213 @@
+// The volumetrics context: checks the engine's frame, then records Brume's frame. This file
+// is the frame's pass list, in order (docs/pipeline.md mirrors it):
+//   1. depth convert        the engine's depth -> Brume's reverse-Z infinite depth
+//   2. colour copy          ColorOutput::separate only: the engine's colour -> output
+//   3. atmosphere tables    when the atmosphere, sun or moon changed (atmosphere/)
+//   4. sky                  sky pixels, and the air beyond the froxel volume (atmosphere/)
+//   5. froxel volume        depth, populate, in-scatter, integrate, apply (froxel/)
+#include "brume/volumetrics.h"
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "brume/error.h"
+#include "context/depth_convert_pass.h"
+#include "context/frame_check.h"
+#include "context/volumetrics_state.h"
+#include "core/lights.h"
+#include "core/view.h"
+#include "gpu/context_state.h"
+
+namespace brume {
+
+namespace {
+
+gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat format, std::uint32_t w,
+                      std::uint32_t h, gpu::ImageKind kind = gpu::ImageKind::image2d) {
+    gpu::ImageDesc d;
+    d.name = name;
+    d.format = format;
+    d.kind = kind;
+    d.width = w;
+    d.height = h;
+    return gpu::Image::create(ctx, d);
+}
+
+bool needs_froxels(const VolumetricsFrame& frame) {
+    return frame.media.height_fog.enabled || !frame.media.fog_volumes.empty() || frame.media.atmosphere.enabled;
+}
+
+// Brings the atmosphere's tables up to date for this atmosphere, sun and moon.
+void update_atmosphere(VolumetricsState& s, gpu::Recorder& rec, const AtmosphereDesc& atmosphere,
+                       const SunDesc& sun, const MoonDesc& moon) {
+    if (!atmosphere.enabled) return;
+    if (!s.atmosphere_luts) {
+        s.atmosphere_luts = std::make_unique<atmosphere::AtmosphereLuts>(*s.context, atmosphere, sun, moon);
+        s.sky_pass = std::make_unique<atmosphere::SkyPass>(*s.context);
+    } else if (!(atmosphere == s.atmosphere) || !(sun == s.sun) || !(moon == s.moon)) {
+        s.atmosphere_luts->invalidate(atmosphere, sun, moon);
+    }
+    s.atmosphere = atmosphere;
+    s.sun = sun;
+    s.moon = moon;
+    s.atmosphere_luts->record_update(rec);
+}
+
+}  // namespace
+
+std::uint32_t sky_march_steps(Quality quality) {
+    // The sky pass's cost driver: steps per sky pixel and light.
+    switch (quality) {
+        case Quality::low: return 24;
+        case Quality::medium: return 32;
+        case Quality::high: return 40;
+        case Quality::ultra: return 64;
+    }
+    return 40;
+}
+
+void ensure_froxel_volume(VolumetricsState& s) {
+    if (s.froxels) return;
+    s.froxels = std::make_unique<froxel::FroxelVolume>(*s.context, s.desc.width, s.desc.height,
+                                                       froxel::froxel_settings(s.desc.quality));
+    s.froxel_lights_current = false;
+}
+
+VolumetricsContext::VolumetricsContext() : state_(std::make_unique<VolumetricsState>()) {}
+VolumetricsContext::~VolumetricsContext() = default;
+
+std::unique_ptr<VolumetricsContext> VolumetricsContext::create(const VolumetricsDesc& desc) {
+    check_context_desc(desc);
+    std::unique_ptr<VolumetricsContext> c(new VolumetricsContext());
+    VolumetricsState& s = *c->state_;
+    s.desc = desc;
+    s.context = desc.context;
+    gpu::Context& ctx = *desc.context;
+    s.depth = make_image(ctx, "brume depth", VK_FORMAT_R32_SFLOAT, desc.width, desc.height);
+    s.depth_conversion = gpu::Buffer::create(ctx, "depth conversion", sizeof(shd::DepthConversion),
+                                             VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    s.no_cascades = make_image(ctx, "no cascades", VK_FORMAT_R32_SFLOAT, 1, 1, gpu::ImageKind::image2d_array);
+    return c;
+}
+
+void VolumetricsContext::set_options(const VolumetricsOptions& options) {
+    if (options.fog_brute_force_steps > 65536)
+        throw Error("VolumetricsOptions.fog_brute_force_steps: at most 65536");
+    if (std::uint32_t(options.sky_scattering) > std::uint32_t(SkyScattering::tables))
+        throw Error("VolumetricsOptions.sky_scattering: unknown mode");
+    state_->options = options;
+}
+const VolumetricsOptions& VolumetricsContext::options() const { return state_->options; }
+const VolumetricsDesc& VolumetricsContext::desc() const { return state_->desc; }
+
+AtmosphereTables VolumetricsContext::record_atmosphere(VkCommandBuffer cmd, gpu::GpuTimer* timer,
+                                                       const AtmosphereDesc& atmosphere, const SunDesc& sun,
+                                                       const MoonDesc& moon) {
+    if (!atmosphere.enabled) throw Error("record_atmosphere: the atmosphere is not enabled");
+    VolumetricsState& s = *state_;
+    gpu::Recorder rec(*s.context, cmd, timer);
+    update_atmosphere(s, rec, atmosphere, sun, moon);
+    atmosphere::LutSet& set = s.atmosphere_luts->current();
+    return {&s.atmosphere_luts->params_buffer(), &set.transmittance, &set.sky_irradiance};
+}
+
+void VolumetricsContext::record(const VolumetricsFrame& frame) {
+    VolumetricsState& s = *state_;
+    const VolumetricsDesc& desc = s.desc;
+    check_frame(desc, frame);
+    if (s.last_frame_number && frame.clock.frame_number <= *s.last_frame_number)
+        throw Error(fmt::format("frame.clock.frame_number: {} after {}; it must grow each recorded frame",
+                                frame.clock.frame_number, *s.last_frame_number));
+    const CameraState camera =
+        core::camera_from_matrices(frame.camera, desc.depth_convention, desc.width, desc.height, "frame.camera");
+    const bool cut = frame.camera_cut || !s.last_frame_number;
+    const CameraState previous =
+        cut ? camera
+            : core::camera_from_matrices(frame.previous_camera, desc.depth_convention, desc.width, desc.height,
+                                         "frame.previous_camera");
+    const core::PerspectiveDepth perspective =
+        core::check_projection(frame.camera.projection, desc.depth_convention, "frame.camera");
+    // The lights reach the froxel volume when they change (its history of them is dropped then).
+    std::vector<shd::GpuPointLight>& next = s.next_lights;
+    next.clear();
+    for (const PointLight& l : frame.point_lights) next.push_back(core::gpu_point_light(l));
+    const bool lights_changed = next.size() != s.lights.size() ||
+                                (!next.empty() && std::memcmp(next.data(), s.lights.data(), next.size() * sizeof(next[0])) != 0);
+    if (lights_changed) s.lights.swap(next);
+    const bool froxels_wanted = s.options.froxel_fog && (s.froxels || needs_froxels(frame));
+    if (froxels_wanted) ensure_froxel_volume(s);
+    // Media first: a bad fog volume refuses the frame before anything is recorded.
+    if (s.froxels) {
+        s.froxels->set_fog_volumes(frame.media.fog_volumes);
+        if (lights_changed || !s.froxel_lights_current) s.froxels->set_point_lights(s.lights);
+        s.froxel_lights_current = true;
+    }
+
+    gpu::Recorder rec(*s.context, frame.command_buffer, frame.timer);
+    // 1. The engine's depth as Brume's.
+    const shd::DepthConversion conversion =
+        core::depth_conversion(perspective, desc.depth_convention, desc.width, desc.height);
+    context::record_depth_convert_pass(rec, s.depth_conversion, conversion, *frame.depth, s.depth);
+    // 2. Where the composite goes.
+    gpu::Image& target = desc.color_output == ColorOutput::separate ? *frame.output : *frame.color;
+    if (desc.color_output == ColorOutput::separate) context::record_color_copy_pass(rec, *frame.color, target);
+    gpu::Image& cascades = frame.cascades.image ? *frame.cascades.image : s.no_cascades;
+
+    // 3. The atmosphere's tables, 4. the sky.
+    const AtmosphereDesc& atmosphere = frame.media.atmosphere;
+    update_atmosphere(s, rec, atmosphere, frame.sun, frame.moon);
+    const bool froxels = s.froxels && s.options.froxel_fog;
+    // The sky pass starts where the froxel volume (which holds the air in front) ends; the
+    // brute-force march holds the media only, so with it the sky pass keeps all the air.
+    const bool froxel_air = froxels && s.options.fog_brute_force_steps == 0;
+    const std::uint32_t steps = s.options.sky_scattering == SkyScattering::tables ? 0u : sky_march_steps(desc.quality);
+    const shd::SkyConstants& sky = s.sky = atmosphere::SkyPass::constants(
+        camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon, steps,
+        froxel_air ? s.froxels->settings().far_m : 0.0f);
+    if (atmosphere.enabled && s.options.sky)
+        s.sky_pass->record(rec, *s.atmosphere_luts, sky, s.depth, target, cascades);
+
+    // 5. The froxel volume.
+    if (froxels) {
+        froxel::FroxelFrame f;
+        f.camera = camera;
+        f.previous = previous;
+        f.history_valid = !cut && !s.froxel_history_reset;
+        f.pre_exposure = frame.exposure;
+        f.previous_pre_exposure = frame.previous_exposure;
+        f.jitter_index = frame.clock.jitter_index;
+        f.ring_slot = std::uint32_t(frame.clock.frame_number % froxel::k_froxel_ring_slots);
+        f.time_s = float(frame.clock.time_s);
+        f.height_fog = frame.media.height_fog;
+        f.sky_luminance = frame.media.sky_luminance;
+        f.ground_luminance = frame.media.ground_luminance;
+        f.sky = &sky;
+        f.depth = &s.depth;
+        f.color = &target;
+        f.cascades = &cascades;
+        f.atmosphere = atmosphere.enabled ? s.atmosphere_luts.get() : nullptr;
+        if (s.options.fog_brute_force_steps > 0) s.froxels->record_brute_force(rec, f, s.options.fog_brute_force_steps);
+        else s.froxels->record(rec, f);
+        s.froxel_history_reset = false;
+    } else if (s.froxels) {
+        s.froxel_history_reset = true;  // a frame without the volume breaks its history
+    }
+
+    for (gpu::Image* image : {frame.depth, frame.color, frame.output, frame.cascades.image})
+        if (image) rec.release_to_host(*image, frame.final_layout, frame.final_stages, frame.final_access);
+    s.last_frame_number = frame.clock.frame_number;
+}
+
+void VolumetricsContext::reset_history() { state_->froxel_history_reset = true; }
+
+gpu::Image& VolumetricsContext::fog_in_scatter() {
+    if (!state_->froxels) throw Error("no fog or atmosphere has been recorded: no in-scatter AOV");
+    return state_->froxels->aov_in_scatter();
+}
+gpu::Image& VolumetricsContext::fog_transmittance() {
+    if (!state_->froxels) throw Error("no fog or atmosphere has been recorded: no transmittance AOV");
+    return state_->froxels->aov_transmittance();
+}
+
+}  // namespace brume

@@ -1,0 +1,50 @@
+// Internal state of a VolumetricsContext: the features it runs (atmosphere tables and sky
+// pass, froxel volume), the depth it converts the engine's into, and what it remembers
+// between frames (the last camera, the last media and lights, the ring position).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "atmosphere/atmosphere_luts.h"
+#include "atmosphere/sky_pass.h"
+#include "brume/volumetrics.h"
+#include "froxel/froxel_volume.h"
+#include "gpu/recorder.h"
+
+namespace brume {
+
+struct VolumetricsState {
+    VolumetricsDesc desc;
+    VolumetricsOptions options;
+    gpu::Context* context = nullptr;
+
+    // The engine's depth as Brume's reverse-Z infinite R32 depth, and the map's constants.
+    gpu::Image depth;
+    gpu::Buffer depth_conversion;
+    // Bound where the engine gives no cascades: a 1x1 map that shadows nothing.
+    gpu::Image no_cascades;
+
+    // Created with the first frame that needs them.
+    std::unique_ptr<atmosphere::AtmosphereLuts> atmosphere_luts;
+    std::unique_ptr<atmosphere::SkyPass> sky_pass;
+    std::unique_ptr<froxel::FroxelVolume> froxels;
+
+    // The atmosphere, sun and moon the tables were built for.
+    AtmosphereDesc atmosphere;
+    SunDesc sun;
+    MoonDesc moon;
+
+    shd::SkyConstants sky{};  // the last recorded frame's (the sky pass's and the froxels')
+    std::optional<std::uint64_t> last_frame_number;
+    std::vector<shd::GpuPointLight> lights, next_lights;  // the last frame's; this one's (reused)
+    bool froxel_lights_current = false;  // the froxel volume has `lights`
+    bool froxel_history_reset = false;
+};
+
+// Creates the froxel volume now rather than with the first frame that needs it.
+void ensure_froxel_volume(VolumetricsState& s);
+
+}  // namespace brume
