@@ -58,6 +58,11 @@ struct VolumetricsDesc {
     // The engine's HDR colour: R16G16B16A16_SFLOAT with storage usage (and `output` too).
     VkFormat color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
     ColorOutput color_output = ColorOutput::in_place;
+    // Frames the engine may have in flight (1 to 3): when it records frame number F, frame
+    // F - frames_in_flight has completed on the GPU. Brume frees nothing a frame in flight
+    // may use and stages its uploads per slot. Record and submit frames in the same order,
+    // on the context's queue.
+    std::uint32_t frames_in_flight = 3;
 };
 
 // The engine's camera. Vulkan clip space (x right, y down, depth in [0, 1]), a right-handed

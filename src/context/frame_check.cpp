@@ -77,6 +77,8 @@ void check_context_desc(const VolumetricsDesc& desc) {
     if (desc.color_format != VK_FORMAT_R16G16B16A16_SFLOAT)
         fail("VolumetricsDesc.color_format",
              fmt::format("{} is not supported (R16G16B16A16_SFLOAT)", describe(desc.color_format)));
+    if (desc.frames_in_flight < 1 || desc.frames_in_flight > 3)
+        fail("VolumetricsDesc.frames_in_flight", fmt::format("{} is outside 1 .. 3", desc.frames_in_flight));
     if (std::uint32_t(desc.color_output) > std::uint32_t(ColorOutput::separate))
         fail("VolumetricsDesc.color_output", "unknown mode");
 }

@@ -69,7 +69,7 @@ std::uint32_t sky_march_steps(Quality quality) {
 
 void ensure_froxel_volume(VolumetricsState& s) {
     if (s.froxels) return;
-    s.froxels = std::make_unique<froxel::FroxelVolume>(*s.context, s.desc.width, s.desc.height,
+    s.froxels = std::make_unique<froxel::FroxelVolume>(*s.context, *s.ring, s.desc.width, s.desc.height,
                                                        froxel::froxel_settings(s.desc.quality));
     s.froxel_lights_current = false;
 }
@@ -84,6 +84,7 @@ std::unique_ptr<VolumetricsContext> VolumetricsContext::create(const Volumetrics
     s.desc = desc;
     s.context = desc.context;
     gpu::Context& ctx = *desc.context;
+    s.ring = std::make_unique<core::FrameRing>(ctx, desc.frames_in_flight);
     s.depth = make_image(ctx, "brume depth", VK_FORMAT_R32_SFLOAT, desc.width, desc.height);
     s.depth_conversion = gpu::Buffer::create(ctx, "depth conversion", sizeof(shd::DepthConversion),
                                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
@@ -119,6 +120,7 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     if (s.last_frame_number && frame.clock.frame_number <= *s.last_frame_number)
         throw Error(fmt::format("frame.clock.frame_number: {} after {}; it must grow each recorded frame",
                                 frame.clock.frame_number, *s.last_frame_number));
+
     const CameraState camera =
         core::camera_from_matrices(frame.camera, desc.depth_convention, desc.width, desc.height, "frame.camera");
     const bool cut = frame.camera_cut || !s.last_frame_number;
@@ -144,6 +146,9 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
         s.froxel_lights_current = true;
     }
 
+    // Frame N may start once frame N - frames_in_flight completed: what was retired up to
+    // that frame is freed now, and this slot's staging memory is free again.
+    s.ring->begin_frame(frame.clock.frame_number);
     gpu::Recorder rec(*s.context, frame.command_buffer, frame.timer);
     // 1. The engine's depth as Brume's.
     const shd::DepthConversion conversion =
@@ -177,7 +182,6 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
         f.pre_exposure = frame.exposure;
         f.previous_pre_exposure = frame.previous_exposure;
         f.jitter_index = frame.clock.jitter_index;
-        f.ring_slot = std::uint32_t(frame.clock.frame_number % froxel::k_froxel_ring_slots);
         f.time_s = float(frame.clock.time_s);
         f.height_fog = frame.media.height_fog;
         f.sky_luminance = frame.media.sky_luminance;

@@ -11,6 +11,7 @@
 #include "atmosphere/atmosphere_luts.h"
 #include "atmosphere/sky_pass.h"
 #include "brume/volumetrics.h"
+#include "core/frame_ring.h"
 #include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
 
@@ -20,6 +21,8 @@ struct VolumetricsState {
     VolumetricsDesc desc;
     VolumetricsOptions options;
     gpu::Context* context = nullptr;
+    // Frames in flight: deferred deletion and the staging uploads of every feature.
+    std::unique_ptr<core::FrameRing> ring;
 
     // The engine's depth as Brume's reverse-Z infinite R32 depth, and the map's constants.
     gpu::Image depth;

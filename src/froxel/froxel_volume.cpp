@@ -184,9 +184,9 @@ void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelC
                 }
 }
 
-FroxelVolume::FroxelVolume(gpu::Context& context, std::uint32_t width, std::uint32_t height,
-                           const FroxelSettings& settings)
-    : context_(context), settings_(settings), width_(width), height_(height) {
+FroxelVolume::FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::uint32_t width,
+                           std::uint32_t height, const FroxelSettings& settings)
+    : context_(context), ring_(ring), settings_(settings), width_(width), height_(height) {
     if (width == 0 || height == 0) throw Error("froxel volume: the screen size must not be 0");
     if (settings.tile_px == 0 || settings.slices == 0 || !(settings.far_m > 0.0f) ||
         !(settings.depth_k > 0.0f) || !(settings.history_weight >= 0.0f && settings.history_weight < 1.0f))
@@ -210,19 +210,6 @@ FroxelVolume::FroxelVolume(gpu::Context& context, std::uint32_t width, std::uint
                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     bin_entry_buffer_ = gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    for (std::uint32_t i = 0; i < k_froxel_ring_slots; ++i) {
-        bin_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volume bins staging {}", i), bin_bytes,
-                                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
-        bin_entry_staging_[i] =
-            gpu::Buffer::create(context, fmt::format("fog volume bin entries staging {}", i), entry_bytes,
-                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
-    }
-    for (std::uint32_t i = 0; i < k_froxel_ring_slots; ++i) {
-        volume_staging_[i] = gpu::Buffer::create(context, fmt::format("fog volumes staging {}", i), volume_bytes,
-                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
-        light_staging_[i] = gpu::Buffer::create(context, fmt::format("froxel lights staging {}", i), light_bytes,
-                                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT, gpu::MemoryUse::upload);
-    }
     const glm::uvec3 columns(grid_.x, grid_.y, 1);
     column_depth_ = make_image(context, "froxel column depth", VK_FORMAT_R32_SFLOAT, columns);
     froxel_depth_ = make_image(context, "froxel depth", VK_FORMAT_R32_SFLOAT, columns);
@@ -288,10 +275,14 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
             }
         }
         if (words.empty()) words.push_back(0);
-        if (!density_buffer_ || density_buffer_.size() < words.size() * 4)
+        if (!density_buffer_ || density_buffer_.size() < words.size() * 4) {
+            // A frame in flight may still read the old pool: the ring frees it later.
+            ring_.retire(std::move(density_buffer_));
             density_buffer_ = gpu::Buffer::create(context_, "fog density textures", words.size() * 4,
                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-        gpu::upload_buffer(context_, density_buffer_, gpu::as_bytes_of(words));
+        }
+        density_words_ = std::move(words);
+        density_pending_ = true;
         density_textures_ = std::move(textures);
     }
     density_motion_ = std::move(motion);
@@ -378,30 +369,15 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     constants_.bins = glm::uvec4(bins.bin_size, bins.bins_x, bins.bins_y, 0u);
     rec.update_buffer(constants_buffer_, &constants_, sizeof(constants_));
     rec.update_buffer(sky_buffer_, frame.sky, sizeof(shd::SkyConstants));
-    // This frame's volumes, lights and culling lists, through the staging buffers of its
-    // frames-in-flight slot.
-    if (frame.ring_slot >= k_froxel_ring_slots)
-        throw Error(fmt::format("froxel volume: ring slot {} of {}", frame.ring_slot, k_froxel_ring_slots));
-    const std::uint32_t parity = frame.ring_slot;
-    if (!volumes.empty()) {
-        const std::uint64_t bytes = volumes.size() * sizeof(shd::GpuFogVolume);
-        std::memcpy(volume_staging_[parity].mapped(), volumes.data(), bytes);
-        rec.copy_buffer(volume_staging_[parity], volume_buffer_, bytes);
-    }
-    {
-        const std::uint64_t bytes = bins.bins.size() * sizeof(glm::uvec2);
-        std::memcpy(bin_staging_[parity].mapped(), bins.bins.data(), bytes);
-        rec.copy_buffer(bin_staging_[parity], bin_buffer_, bytes);
-    }
-    if (!bins.entries.empty()) {
-        const std::uint64_t bytes = bins.entries.size() * sizeof(std::uint32_t);
-        std::memcpy(bin_entry_staging_[parity].mapped(), bins.entries.data(), bytes);
-        rec.copy_buffer(bin_entry_staging_[parity], bin_entry_buffer_, bytes);
-    }
-    if (!lights_.empty()) {
-        const std::uint64_t bytes = lights_.size() * sizeof(shd::GpuPointLight);
-        std::memcpy(light_staging_[parity].mapped(), lights_.data(), bytes);
-        rec.copy_buffer(light_staging_[parity], light_buffer_, bytes);
+    // This frame's volumes, lights, culling lists and a changed density pool, through the
+    // ring's staging memory.
+    ring_.upload(rec, volume_buffer_, volumes.data(), volumes.size() * sizeof(shd::GpuFogVolume));
+    ring_.upload(rec, bin_buffer_, bins.bins.data(), bins.bins.size() * sizeof(glm::uvec2));
+    ring_.upload(rec, bin_entry_buffer_, bins.entries.data(), bins.entries.size() * sizeof(std::uint32_t));
+    ring_.upload(rec, light_buffer_, lights_.data(), lights_.size() * sizeof(shd::GpuPointLight));
+    if (density_pending_) {
+        ring_.upload(rec, density_buffer_, density_words_.data(), density_words_.size() * sizeof(std::uint32_t));
+        density_pending_ = false;
     }
 }
 

@@ -20,6 +20,7 @@
 #include "brume/camera.h"
 #include "brume/gpu_resources.h"
 #include "brume/scene.h"
+#include "core/frame_ring.h"
 #include "gpu/recorder.h"
 #include "shared/froxel.h"
 #include "shared/host_scene.h"
@@ -87,7 +88,6 @@ struct FroxelFrame {
     float pre_exposure = 1.0f;      // the host's exposure scale (radiance -> display)
     float previous_pre_exposure = 1.0f;
     std::uint32_t jitter_index = 0; // the froxel jitter sequence
-    std::uint32_t ring_slot = 0;    // frames-in-flight slot: whose staging buffers to fill
     float time_s = 0.0f;            // scene time: scrolls the density textures
     HeightFogDesc height_fog;       // the analytic height fog (disabled: none)
     glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};  // the ambient without an atmosphere
@@ -98,20 +98,19 @@ struct FroxelFrame {
     atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
 };
 
-// Frames in flight the per-frame staging buffers allow (FroxelFrame::ring_slot < this).
-inline constexpr std::uint32_t k_froxel_ring_slots = 3;
-
 class FroxelVolume {
 public:
     // Throws brume::Error on settings or a size it cannot serve. The media come with each
-    // frame (FroxelFrame) and through set_fog_volumes / set_point_lights.
-    FroxelVolume(gpu::Context& context, std::uint32_t width, std::uint32_t height,
+    // frame (FroxelFrame) and through set_fog_volumes / set_point_lights; their uploads go
+    // through `ring`'s staging memory in the frame's command buffer.
+    FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::uint32_t width, std::uint32_t height,
                  const FroxelSettings& settings);
 
     // Replaces the injected fog volumes from the next recorded frame on (a VFX system's
     // per-frame list). Validated first (nothing changes on error): at most
     // k_max_fog_volumes, each as validate_fog_volume. When the set of density textures
-    // changes they are uploaded at once (a blocking transfer: call between frames).
+    // changes they are uploaded with the next recorded frame (the old buffer is retired to
+    // the ring, never freed under a frame in flight).
     void set_fog_volumes(std::span<const MediumVolume> volumes);
     void set_point_lights(std::span<const shd::GpuPointLight> lights);
 
@@ -147,6 +146,7 @@ private:
     void upload_frame(gpu::Recorder& rec, const FroxelFrame& frame);
 
     gpu::Context& context_;
+    core::FrameRing& ring_;
     FroxelSettings settings_;
     std::uint32_t width_, height_;
     glm::uvec3 grid_;
@@ -158,14 +158,13 @@ private:
     // The density textures' texels, 4 to a word, uploaded when the set of textures changes.
     std::vector<std::shared_ptr<const DensityTexture>> density_textures_;
     gpu::Buffer density_buffer_;
+    std::vector<std::uint32_t> density_words_;  // to upload with the next frame
+    bool density_pending_ = false;
     std::vector<shd::GpuPointLight> lights_;
     shd::FroxelConstants constants_{};
 
     gpu::Buffer constants_buffer_, sky_buffer_;
     gpu::Buffer volume_buffer_, light_buffer_, bin_buffer_, bin_entry_buffer_;
-    // One per frames-in-flight slot, so that a frame in flight keeps its own.
-    std::array<gpu::Buffer, k_froxel_ring_slots> volume_staging_, light_staging_, bin_staging_,
-        bin_entry_staging_;
     gpu::Image column_depth_, froxel_depth_;
     std::array<gpu::Image, 2> media_, radiance_;  // ping-pong: current and history
     gpu::Image phase_, scatter_, extinction_;

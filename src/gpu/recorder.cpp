@@ -350,11 +350,12 @@ void Recorder::copy_image_to_buffer(Image& src, Buffer& dst) {
                            1, &region);
 }
 
-void Recorder::copy_buffer(Buffer& src, Buffer& dst, std::uint64_t bytes) {
+void Recorder::copy_buffer(Buffer& src, Buffer& dst, std::uint64_t bytes, std::uint64_t src_offset,
+                           std::uint64_t dst_offset) {
     use_buffer(src, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false);
     use_buffer(dst, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true);
     flush_barriers();
-    VkBufferCopy region{0, 0, bytes};
+    VkBufferCopy region{src_offset, dst_offset, bytes};
     vkCmdCopyBuffer(cmd_, src.handle(), dst.handle(), 1, &region);
 }
 

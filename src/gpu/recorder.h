@@ -72,7 +72,8 @@ public:
     void clear_image(Image& image, glm::vec4 value);
     void copy_buffer_to_image(Buffer& src, Image& dst);
     void copy_image_to_buffer(Image& src, Buffer& dst);
-    void copy_buffer(Buffer& src, Buffer& dst, std::uint64_t bytes);
+    void copy_buffer(Buffer& src, Buffer& dst, std::uint64_t bytes, std::uint64_t src_offset = 0,
+                     std::uint64_t dst_offset = 0);
     // Makes transfer writes to a host-visible buffer visible to the host after the submit.
     void make_host_visible(Buffer& buffer);
     // Hands an image back to the host in `layout`, visible to its `stages` / `access`.
