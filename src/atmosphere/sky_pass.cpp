@@ -64,7 +64,7 @@ void SkyPass::record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyCon
                   {"sky", &constants_},
                   {"sky_irradiance_lut", &set.sky_irradiance},
                   {"multiple_scattering_lut", &set.multiple_scattering},
-                  {"cascades", &cascades}},
+                  {"cascades", &cascades, rec.context().nearest_clamp_sampler()}},
                  nullptr, 0,
                  p.groups_for({std::uint32_t(constants.resolution.x),
                                std::uint32_t(constants.resolution.y), 1}));

@@ -5,6 +5,8 @@
 //   3. atmosphere tables    when the atmosphere, sun or moon changed (atmosphere/)
 //   4. sky                  sky pixels, and the air beyond the froxel volume (atmosphere/)
 //   5. froxel volume        depth, populate, in-scatter, integrate, apply (froxel/)
+// build_graph() declares them in a core::FrameGraph; record() checks the frame, fills the
+// constants and uploads, and executes the graph.
 #include "brume/volumetrics.h"
 
 #include <cstring>
@@ -38,9 +40,10 @@ bool needs_froxels(const VolumetricsFrame& frame) {
     return frame.media.height_fog.enabled || !frame.media.fog_volumes.empty() || frame.media.atmosphere.enabled;
 }
 
-// Brings the atmosphere's tables up to date for this atmosphere, sun and moon.
-void update_atmosphere(VolumetricsState& s, gpu::Recorder& rec, const AtmosphereDesc& atmosphere,
-                       const SunDesc& sun, const MoonDesc& moon) {
+// Creates the atmosphere's tables or starts their update when the atmosphere, sun or moon
+// changed (recorded by the "atmosphere tables" pass).
+void prepare_atmosphere(VolumetricsState& s, const AtmosphereDesc& atmosphere, const SunDesc& sun,
+                        const MoonDesc& moon) {
     if (!atmosphere.enabled) return;
     if (!s.atmosphere_luts) {
         s.atmosphere_luts = std::make_unique<atmosphere::AtmosphereLuts>(*s.context, atmosphere, sun, moon);
@@ -51,7 +54,68 @@ void update_atmosphere(VolumetricsState& s, gpu::Recorder& rec, const Atmosphere
     s.atmosphere = atmosphere;
     s.sun = sun;
     s.moon = moon;
-    s.atmosphere_luts->record_update(rec);
+}
+
+// The frame's passes, in order. Each feature declares its own; the graph checks that every
+// image is written before it is read and culls what nobody reads.
+void build_graph(VolumetricsState& s, const GraphShape& shape) {
+    core::FrameGraph& g = *s.graph;
+    g.clear();
+    s.host_depth = g.import_image("engine depth");
+    s.color = g.import_image("engine colour");
+    s.output = shape.separate_output ? g.import_image("engine output") : core::GraphImage{};
+    s.cascades = g.import_image("engine cascades");
+    const core::GraphImage target = shape.separate_output ? s.output : s.color;
+    core::GraphImageDesc depth;
+    depth.name = "brume depth";
+    depth.format = VK_FORMAT_R32_SFLOAT;
+    s.brume_depth = g.create_image(depth, core::Lifetime::transient);
+
+    // 1. The engine's depth as Brume's (reverse-Z infinite).
+    g.add_pass(
+        "depth convert",
+        [&](core::PassBuilder& b) {
+            b.read(s.host_depth);
+            b.write(s.brume_depth);
+        },
+        [&s](gpu::Recorder& rec, core::PassResources& r) {
+            context::record_depth_convert_pass(rec, s.depth_conversion, s.conversion, r.image(s.host_depth),
+                                               r.image(s.brume_depth));
+        });
+    // 2. Where the composite goes: the engine's colour, or a copy of it in the output.
+    if (shape.separate_output)
+        g.add_pass(
+            "colour copy",
+            [&](core::PassBuilder& b) {
+                b.read(s.color);
+                b.write(s.output);
+            },
+            [&s](gpu::Recorder& rec, core::PassResources& r) {
+                context::record_color_copy_pass(rec, r.image(s.color), r.image(s.output));
+            });
+    // 3. The atmosphere's tables (whole, when the atmosphere, sun or moon changed).
+    if (shape.atmosphere)
+        g.add_pass(
+            "atmosphere tables", [](core::PassBuilder&) {},
+            [&s](gpu::Recorder& rec, core::PassResources&) { s.atmosphere_luts->record_update(rec); });
+    // 4. The sky and the air beyond the froxel volume.
+    if (shape.sky)
+        g.add_pass(
+            "atmosphere sky",
+            [&](core::PassBuilder& b) {
+                b.read(s.brume_depth);
+                b.read(s.cascades);
+                b.read_write(target);
+            },
+            [&s, target](gpu::Recorder& rec, core::PassResources& r) {
+                s.sky_pass->record(rec, *s.atmosphere_luts, s.sky, r.image(s.brume_depth), r.image(target),
+                                   r.image(s.cascades));
+            });
+    // 5. The froxel volume: the media and the air in front of every pixel, up to 10 km.
+    if (shape.froxels) s.froxels->declare(g, {s.brume_depth, s.cascades, target}, shape.brute_force_steps);
+    g.compile();
+    s.shape = shape;
+    s.graph_built = true;
 }
 
 }  // namespace
@@ -85,7 +149,7 @@ std::unique_ptr<VolumetricsContext> VolumetricsContext::create(const Volumetrics
     s.context = desc.context;
     gpu::Context& ctx = *desc.context;
     s.ring = std::make_unique<core::FrameRing>(ctx, desc.frames_in_flight);
-    s.depth = make_image(ctx, "brume depth", VK_FORMAT_R32_SFLOAT, desc.width, desc.height);
+    s.graph = std::make_unique<core::FrameGraph>(ctx, *s.ring, desc.width, desc.height);
     s.depth_conversion = gpu::Buffer::create(ctx, "depth conversion", sizeof(shd::DepthConversion),
                                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     s.no_cascades = make_image(ctx, "no cascades", VK_FORMAT_R32_SFLOAT, 1, 1, gpu::ImageKind::image2d_array);
@@ -108,7 +172,8 @@ AtmosphereTables VolumetricsContext::record_atmosphere(VkCommandBuffer cmd, gpu:
     if (!atmosphere.enabled) throw Error("record_atmosphere: the atmosphere is not enabled");
     VolumetricsState& s = *state_;
     gpu::Recorder rec(*s.context, cmd, timer);
-    update_atmosphere(s, rec, atmosphere, sun, moon);
+    prepare_atmosphere(s, atmosphere, sun, moon);
+    s.atmosphere_luts->record_update(rec);
     atmosphere::LutSet& set = s.atmosphere_luts->current();
     return {&s.atmosphere_luts->params_buffer(), &set.transmittance, &set.sky_irradiance};
 }
@@ -150,32 +215,27 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     // that frame is freed now, and this slot's staging memory is free again.
     s.ring->begin_frame(frame.clock.frame_number);
     gpu::Recorder rec(*s.context, frame.command_buffer, frame.timer);
-    // 1. The engine's depth as Brume's.
-    const shd::DepthConversion conversion =
-        core::depth_conversion(perspective, desc.depth_convention, desc.width, desc.height);
-    context::record_depth_convert_pass(rec, s.depth_conversion, conversion, *frame.depth, s.depth);
-    // 2. Where the composite goes.
-    gpu::Image& target = desc.color_output == ColorOutput::separate ? *frame.output : *frame.color;
-    if (desc.color_output == ColorOutput::separate) context::record_color_copy_pass(rec, *frame.color, target);
-    gpu::Image& cascades = frame.cascades.image ? *frame.cascades.image : s.no_cascades;
 
-    // 3. The atmosphere's tables, 4. the sky.
+    // The atmosphere's tables exist (and are invalidated) before the graph is shaped.
     const AtmosphereDesc& atmosphere = frame.media.atmosphere;
-    update_atmosphere(s, rec, atmosphere, frame.sun, frame.moon);
-    const bool froxels = s.froxels && s.options.froxel_fog;
+    prepare_atmosphere(s, atmosphere, frame.sun, frame.moon);
+    const GraphShape shape{atmosphere.enabled && s.sky_pass, atmosphere.enabled && s.options.sky,
+                           s.froxels && s.options.froxel_fog, s.options.fog_brute_force_steps,
+                           desc.color_output == ColorOutput::separate};
+    if (!s.graph_built || !(shape == s.shape)) build_graph(s, shape);
+    s.graph->begin_frame();
+    if (cut || s.froxel_history_reset) s.graph->invalidate_history();
+
+    // The CPU side of the frame: constants, uploads.
+    s.conversion = core::depth_conversion(perspective, desc.depth_convention, desc.width, desc.height);
     // The sky pass starts where the froxel volume (which holds the air in front) ends; the
     // brute-force march holds the media only, so with it the sky pass keeps all the air.
-    const bool froxel_air = froxels && s.options.fog_brute_force_steps == 0;
+    const bool froxel_air = shape.froxels && shape.brute_force_steps == 0;
     const std::uint32_t steps = s.options.sky_scattering == SkyScattering::tables ? 0u : sky_march_steps(desc.quality);
-    const shd::SkyConstants& sky = s.sky = atmosphere::SkyPass::constants(
-        camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon, steps,
-        froxel_air ? s.froxels->settings().far_m : 0.0f);
-    if (atmosphere.enabled && s.options.sky)
-        s.sky_pass->record(rec, *s.atmosphere_luts, sky, s.depth, target, cascades);
-
-    // 5. The froxel volume.
-    if (froxels) {
-        froxel::FroxelFrame f;
+    s.sky = atmosphere::SkyPass::constants(camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon,
+                                           steps, froxel_air ? s.froxels->settings().far_m : 0.0f);
+    froxel::FroxelFrame f;
+    if (shape.froxels) {
         f.camera = camera;
         f.previous = previous;
         f.history_valid = !cut && !s.froxel_history_reset;
@@ -186,17 +246,20 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
         f.height_fog = frame.media.height_fog;
         f.sky_luminance = frame.media.sky_luminance;
         f.ground_luminance = frame.media.ground_luminance;
-        f.sky = &sky;
-        f.depth = &s.depth;
-        f.color = &target;
-        f.cascades = &cascades;
+        f.sky = &s.sky;
         f.atmosphere = atmosphere.enabled ? s.atmosphere_luts.get() : nullptr;
-        if (s.options.fog_brute_force_steps > 0) s.froxels->record_brute_force(rec, f, s.options.fog_brute_force_steps);
-        else s.froxels->record(rec, f);
+        s.froxels->prepare(rec, f);
         s.froxel_history_reset = false;
     } else if (s.froxels) {
         s.froxel_history_reset = true;  // a frame without the volume breaks its history
     }
+
+    // The GPU side: the graph's passes (build_graph lists them in order).
+    s.graph->bind_import(s.host_depth, *frame.depth);
+    s.graph->bind_import(s.color, *frame.color);
+    if (shape.separate_output) s.graph->bind_import(s.output, *frame.output);
+    s.graph->bind_import(s.cascades, frame.cascades.image ? *frame.cascades.image : s.no_cascades);
+    s.graph->execute(rec);
 
     for (gpu::Image* image : {frame.depth, frame.color, frame.output, frame.cascades.image})
         if (image) rec.release_to_host(*image, frame.final_layout, frame.final_stages, frame.final_access);

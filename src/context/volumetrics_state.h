@@ -11,11 +11,23 @@
 #include "atmosphere/atmosphere_luts.h"
 #include "atmosphere/sky_pass.h"
 #include "brume/volumetrics.h"
+#include "core/frame_graph.h"
 #include "core/frame_ring.h"
 #include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
+#include "shared/depth_convention.h"
 
 namespace brume {
+
+// Which passes the frame has: the graph is declared again when this changes.
+struct GraphShape {
+    bool atmosphere = false;  // the atmosphere's tables
+    bool sky = false;
+    bool froxels = false;
+    std::uint32_t brute_force_steps = 0;
+    bool separate_output = false;
+    bool operator==(const GraphShape&) const = default;
+};
 
 struct VolumetricsState {
     VolumetricsDesc desc;
@@ -24,9 +36,15 @@ struct VolumetricsState {
     // Frames in flight: deferred deletion and the staging uploads of every feature.
     std::unique_ptr<core::FrameRing> ring;
 
-    // The engine's depth as Brume's reverse-Z infinite R32 depth, and the map's constants.
-    gpu::Image depth;
-    gpu::Buffer depth_conversion;
+    // The frame's passes and the images they share (build_graph in volumetrics_context.cpp),
+    // declared again when the shape of the frame changes.
+    std::unique_ptr<core::FrameGraph> graph;
+    GraphShape shape;
+    bool graph_built = false;
+    core::GraphImage host_depth, color, output, cascades;  // the engine's
+    core::GraphImage brume_depth;  // the engine's depth as Brume's reverse-Z infinite R32
+    gpu::Buffer depth_conversion;  // its map's constants, this frame's in `conversion`
+    shd::DepthConversion conversion{};
     // Bound where the engine gives no cascades: a 1x1 map that shadows nothing.
     gpu::Image no_cascades;
 

@@ -38,16 +38,6 @@ float halton(std::uint32_t i, std::uint32_t base) {
     return r;
 }
 
-gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat format, glm::uvec3 size) {
-    gpu::ImageDesc d;
-    d.name = name;
-    d.format = format;
-    d.kind = size.z > 1 ? gpu::ImageKind::image3d : gpu::ImageKind::image2d;
-    d.width = size.x;
-    d.height = size.y;
-    d.depth = size.z;
-    return gpu::Image::create(ctx, d);
-}
 
 }  // namespace
 
@@ -210,20 +200,6 @@ FroxelVolume::FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::ui
                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     bin_entry_buffer_ = gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    const glm::uvec3 columns(grid_.x, grid_.y, 1);
-    column_depth_ = make_image(context, "froxel column depth", VK_FORMAT_R32_SFLOAT, columns);
-    froxel_depth_ = make_image(context, "froxel depth", VK_FORMAT_R32_SFLOAT, columns);
-    for (int i = 0; i < 2; ++i) {
-        media_[i] = make_image(context, fmt::format("froxel media {}", "AB"[i]), VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
-        radiance_[i] =
-            make_image(context, fmt::format("froxel radiance {}", "AB"[i]), VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
-    }
-    phase_ = make_image(context, "froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_);
-    aov_in_scatter_ = make_image(context, "fog in-scatter AOV", VK_FORMAT_R16G16B16A16_SFLOAT, {width, height, 1});
-    aov_transmittance_ =
-        make_image(context, "fog transmittance AOV", VK_FORMAT_R16G16B16A16_SFLOAT, {width, height, 1});
-    scatter_ = make_image(context, "froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
-    extinction_ = make_image(context, "froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_);
     set_fog_volumes({});
 }
 
@@ -338,20 +314,22 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
 }
 
 void FroxelVolume::check_frame(const FroxelFrame& frame) const {
-    if (!frame.sky || !frame.depth || !frame.color || !frame.cascades)
-        throw Error("froxel volume: a frame needs the sky constants, depth, colour and cascades");
-    if (frame.depth->desc().width != width_ || frame.depth->desc().height != height_ ||
-        frame.color->desc().width != width_ || frame.color->desc().height != height_)
-        throw Error(fmt::format("froxel volume: made for {}x{}, given {}x{} depth and {}x{} colour", width_, height_,
-                                frame.depth->desc().width, frame.depth->desc().height, frame.color->desc().width,
-                                frame.color->desc().height));
+    if (!frame.sky) throw Error("froxel volume: a frame needs the sky constants");
+    if (!graph_) throw Error("froxel volume: declare its passes in a frame graph first");
     if (!(frame.pre_exposure > 0.0f) || !std::isfinite(frame.pre_exposure))
         throw Error("froxel volume: the pre-exposure must be positive and finite");
 }
 
-void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
+core::FrameGraph& FroxelVolume::graph() {
+    if (!graph_) throw Error("froxel volume: its passes are not declared in a frame graph");
+    return *graph_;
+}
+
+void FroxelVolume::prepare(gpu::Recorder& rec, const FroxelFrame& frame) {
+    check_frame(frame);
+    frame_ = &frame;
     FroxelFrame f = frame;
-    f.history_valid = frame.history_valid && history_written_;
+    f.history_valid = frame.history_valid && graph_->history_valid(media_);
     if (!(f.previous_pre_exposure > 0.0f) || !std::isfinite(f.previous_pre_exposure))
         f.previous_pre_exposure = f.pre_exposure;
     constants_ = make_constants(f);
@@ -381,43 +359,137 @@ void FroxelVolume::upload_frame(gpu::Recorder& rec, const FroxelFrame& frame) {
     }
 }
 
-void FroxelVolume::record_brute_force(gpu::Recorder& rec, const FroxelFrame& frame, std::uint32_t steps) {
-    check_frame(frame);
-    if (steps == 0 || steps > 65536) throw Error("froxel brute-force march: steps must be in [1, 65536]");
-    upload_frame(rec, frame);
-    gpu::ScopedPass pass(rec, "froxel brute-force march");
-    auto& p = rec.context().pipeline("froxel/brute_force_march");
-    const std::uint32_t push = steps;
-    rec.dispatch(p,
-                 {{"froxel", &constants_buffer_},
-                  {"volumes", &volume_buffer_},
-                  {"lights", &light_buffer_},
-                  {"sky", &sky_buffer_},
-                  {"cascades", frame.cascades},
-                  {"scene_depth", frame.depth},
-                  {"color", frame.color},
-                  {"bins", &bin_buffer_},
-                  {"bin_entries", &bin_entry_buffer_},
-                  {"density", &density_buffer_}},
-                 &push, sizeof(push), p.groups_for({width_, height_, 1}));
+FroxelPassResources FroxelVolume::pass_resources(core::PassResources& g) {
+    return {constants_buffer_,    sky_buffer_,           volume_buffer_,        light_buffer_,
+            bin_buffer_,          bin_entry_buffer_,     density_buffer_,       g.image(column_depth_),
+            g.image(froxel_depth_), g.image(media_),     g.image(radiance_),    g.history(media_),
+            g.history(radiance_), g.image(phase_),       g.image(scatter_),     g.image(extinction_),
+            grid_};
 }
 
-void FroxelVolume::record(gpu::Recorder& rec, const FroxelFrame& frame) {
-    check_frame(frame);
-    upload_frame(rec, frame);
-    const std::uint32_t history = current_;
-    current_ ^= 1u;
-    FroxelPassResources r{constants_buffer_, sky_buffer_,      volume_buffer_,  light_buffer_,
-                          bin_buffer_,       bin_entry_buffer_, density_buffer_, column_depth_,   froxel_depth_,
-                          media_[current_],  radiance_[current_], media_[history], radiance_[history],
-                          phase_,            scatter_,          extinction_,     grid_};
-    record_froxel_depth_pass(rec, r, *frame.depth);
-    record_populate_pass(rec, r, *frame.cascades);
-    record_in_scatter_pass(rec, r, frame.atmosphere);
-    record_integrate_pass(rec, r);
-    record_apply_pass(rec, r, *frame.depth, *frame.color, aov_in_scatter_, aov_transmittance_, width_, height_);
-    history_written_ = true;
-    changed_ = 0;
+void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in, std::uint32_t brute_force_steps) {
+    if (brute_force_steps > 65536) throw Error("froxel brute-force march: steps must be in [0, 65536]");
+    graph_ = &graph;
+    inputs_ = in;
+    using core::Lifetime;
+    auto image = [&](const char* name, VkFormat format, glm::uvec3 size, Lifetime lifetime) {
+        core::GraphImageDesc d;
+        d.name = name;
+        d.format = format;
+        d.kind = size.z > 1 ? gpu::ImageKind::image3d : gpu::ImageKind::image2d;
+        d.extent = size;
+        return graph.create_image(d, lifetime);
+    };
+    // The AOVs follow the output size (a resolution scale of 1); the rest the froxel grid.
+    auto screen = [&](const char* name) {
+        core::GraphImageDesc d;
+        d.name = name;
+        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+        return graph.create_image(d, Lifetime::persistent);
+    };
+    aov_in_scatter_ = screen("fog in-scatter AOV");
+    aov_transmittance_ = screen("fog transmittance AOV");
+    if (brute_force_steps > 0) {
+        graph.add_pass(
+            "froxel brute-force march",
+            [&](core::PassBuilder& b) {
+                b.read(in.depth);
+                b.read(in.cascades);
+                b.read_write(in.target);
+            },
+            [this, brute_force_steps](gpu::Recorder& rec, core::PassResources& g) {
+                gpu::ScopedPass pass(rec, "froxel brute-force march");
+                auto& p = rec.context().pipeline("froxel/brute_force_march");
+                const std::uint32_t push = brute_force_steps;
+                rec.dispatch(p,
+                             {{"froxel", &constants_buffer_},
+                              {"volumes", &volume_buffer_},
+                              {"lights", &light_buffer_},
+                              {"sky", &sky_buffer_},
+                              {"cascades", &g.image(inputs_.cascades), rec.context().nearest_clamp_sampler()},
+                              {"scene_depth", &g.image(inputs_.depth)},
+                              {"color", &g.image(inputs_.target)},
+                              {"bins", &bin_buffer_},
+                              {"bin_entries", &bin_entry_buffer_},
+                              {"density", &density_buffer_}},
+                             &push, sizeof(push), p.groups_for({width_, height_, 1}));
+            });
+        return;
+    }
+    const glm::uvec3 columns(grid_.x, grid_.y, 1);
+    column_depth_ = image("froxel column depth", VK_FORMAT_R32_SFLOAT, columns, Lifetime::transient);
+    froxel_depth_ = image("froxel depth", VK_FORMAT_R32_SFLOAT, columns, Lifetime::transient);
+    media_ = image("froxel media", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::history);
+    radiance_ = image("froxel radiance", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::history);
+    phase_ = image("froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_, Lifetime::transient);
+    scatter_ = image("froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
+    extinction_ = image("froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
+
+    graph.add_pass(
+        "froxel depth",
+        [&](core::PassBuilder& b) {
+            b.read(in.depth);
+            b.write(column_depth_);
+            b.write(froxel_depth_);
+        },
+        [this](gpu::Recorder& rec, core::PassResources& g) {
+            FroxelPassResources r = pass_resources(g);
+            record_froxel_depth_pass(rec, r, g.image(inputs_.depth));
+        });
+    graph.add_pass(
+        "froxel populate",
+        [&](core::PassBuilder& b) {
+            b.read(in.cascades);
+            b.read_history(media_);
+            b.read_history(radiance_);
+            b.write(media_);
+            b.write(radiance_);
+            b.write(phase_);
+        },
+        [this](gpu::Recorder& rec, core::PassResources& g) {
+            FroxelPassResources r = pass_resources(g);
+            record_populate_pass(rec, r, g.image(inputs_.cascades));
+        });
+    graph.add_pass(
+        "froxel in-scatter",
+        [&](core::PassBuilder& b) {
+            b.read(media_);
+            b.read(radiance_);
+            b.read(phase_);
+            b.write(scatter_);
+            b.write(extinction_);
+        },
+        [this](gpu::Recorder& rec, core::PassResources& g) {
+            FroxelPassResources r = pass_resources(g);
+            record_in_scatter_pass(rec, r, frame_->atmosphere);
+        });
+    graph.add_pass(
+        "froxel integrate",
+        [&](core::PassBuilder& b) {
+            b.read(froxel_depth_);
+            b.read_write(scatter_);
+            b.read_write(extinction_);
+        },
+        [this](gpu::Recorder& rec, core::PassResources& g) {
+            FroxelPassResources r = pass_resources(g);
+            record_integrate_pass(rec, r);
+        });
+    graph.add_pass(
+        "froxel apply",
+        [&](core::PassBuilder& b) {
+            b.read(scatter_);
+            b.read(extinction_);
+            b.read(in.depth);
+            b.read_write(in.target);
+            b.write(aov_in_scatter_);
+            b.write(aov_transmittance_);
+        },
+        [this](gpu::Recorder& rec, core::PassResources& g) {
+            FroxelPassResources r = pass_resources(g);
+            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.target), g.image(aov_in_scatter_),
+                              g.image(aov_transmittance_), width_, height_);
+            changed_ = 0;
+        });
 }
 
 }  // namespace brume::froxel

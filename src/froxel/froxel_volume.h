@@ -20,7 +20,9 @@
 #include "brume/camera.h"
 #include "brume/gpu_resources.h"
 #include "brume/scene.h"
+#include "core/frame_graph.h"
 #include "core/frame_ring.h"
+#include "froxel/froxel_passes.h"
 #include "gpu/recorder.h"
 #include "shared/froxel.h"
 #include "shared/host_scene.h"
@@ -92,10 +94,14 @@ struct FroxelFrame {
     HeightFogDesc height_fog;       // the analytic height fog (disabled: none)
     glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};  // the ambient without an atmosphere
     const shd::SkyConstants* sky = nullptr;  // directional lights, cascades (sky_pass.h)
-    gpu::Image* depth = nullptr;      // Brume's R32 reverse-Z depth (the converted host depth)
-    gpu::Image* color = nullptr;      // RGBA16F colour, read and written
-    gpu::Image* cascades = nullptr;   // the host's cascades of the sky constants' light
     atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
+};
+
+// The frame graph's images the volume's passes read and write beside its own.
+struct FroxelGraphInputs {
+    core::GraphImage depth;     // Brume's R32 reverse-Z depth (the converted host depth)
+    core::GraphImage cascades;  // the host's cascades of the sky constants' light
+    core::GraphImage target;    // RGBA16F colour the apply composites over (read and written)
 };
 
 class FroxelVolume {
@@ -114,11 +120,14 @@ public:
     void set_fog_volumes(std::span<const MediumVolume> volumes);
     void set_point_lights(std::span<const shd::GpuPointLight> lights);
 
-    void record(gpu::Recorder& rec, const FroxelFrame& frame);
-    // Instead of the froxel passes: the same media ray marched per pixel in `steps` steps
-    // (froxel/brute_force_march.comp), the benchmarks' yardstick. No history is read or
-    // written.
-    void record_brute_force(gpu::Recorder& rec, const FroxelFrame& frame, std::uint32_t steps);
+    // Declares the volume's images and passes in `graph`: froxel depth, populate (media
+    // and radiance as history pairs), in-scatter, integrate, apply. brute_force_steps > 0:
+    // instead, the same media ray marched per pixel in that many steps
+    // (froxel/brute_force_march.comp), the benchmarks' yardstick, with no history.
+    void declare(core::FrameGraph& graph, const FroxelGraphInputs& inputs, std::uint32_t brute_force_steps = 0);
+    // This frame's constants and uploads, recorded before the graph's passes run (after
+    // FrameGraph::begin_frame, so that the history's validity is this frame's).
+    void prepare(gpu::Recorder& rec, const FroxelFrame& frame);
 
     const FroxelSettings& settings() const { return settings_; }
     glm::uvec3 grid() const { return grid_; }
@@ -127,23 +136,24 @@ public:
 
     // The frame's images (after record): froxel depth (2D, slice coordinate), populate's
     // media and radiance, and the integrated light (pre-exposed) and transmittance.
-    gpu::Image& froxel_depth() { return froxel_depth_; }
-    gpu::Image& media() { return media_[current_]; }
-    gpu::Image& radiance() { return radiance_[current_]; }
-    gpu::Image& phase() { return phase_; }
-    gpu::Image& integrated_scatter() { return scatter_; }
-    gpu::Image& integrated_transmittance() { return extinction_; }
+    gpu::Image& froxel_depth() { return graph().image(froxel_depth_); }
+    gpu::Image& media() { return graph().image(media_); }
+    gpu::Image& radiance() { return graph().image(radiance_); }
+    gpu::Image& phase() { return graph().image(phase_); }
+    gpu::Image& integrated_scatter() { return graph().image(scatter_); }
+    gpu::Image& integrated_transmittance() { return graph().image(extinction_); }
     // Per pixel (after record): rgb the light the volume adds in front (cd/m^2), a the
     // slice index of the pixel's depth; and rgb the transmittance to it.
-    gpu::Image& aov_in_scatter() { return aov_in_scatter_; }
-    gpu::Image& aov_transmittance() { return aov_transmittance_; }
+    gpu::Image& aov_in_scatter() { return graph().image(aov_in_scatter_); }
+    gpu::Image& aov_transmittance() { return graph().image(aov_transmittance_); }
 
     // Fills the constants of a frame (what record() uploads); for the CPU references.
     shd::FroxelConstants make_constants(const FroxelFrame& frame) const;
 
 private:
     void check_frame(const FroxelFrame& frame) const;
-    void upload_frame(gpu::Recorder& rec, const FroxelFrame& frame);
+    core::FrameGraph& graph();
+    FroxelPassResources pass_resources(core::PassResources& g);
 
     gpu::Context& context_;
     core::FrameRing& ring_;
@@ -165,12 +175,12 @@ private:
 
     gpu::Buffer constants_buffer_, sky_buffer_;
     gpu::Buffer volume_buffer_, light_buffer_, bin_buffer_, bin_entry_buffer_;
-    gpu::Image column_depth_, froxel_depth_;
-    std::array<gpu::Image, 2> media_, radiance_;  // ping-pong: current and history
-    gpu::Image phase_, scatter_, extinction_;
-    gpu::Image aov_in_scatter_, aov_transmittance_;
-    std::uint32_t current_ = 0;
-    bool history_written_ = false;
+    // The graph's images (declare()): media and radiance are history pairs.
+    core::FrameGraph* graph_ = nullptr;
+    FroxelGraphInputs inputs_;
+    core::GraphImage column_depth_, froxel_depth_, media_, radiance_, phase_, scatter_, extinction_;
+    core::GraphImage aov_in_scatter_, aov_transmittance_;
+    const FroxelFrame* frame_ = nullptr;  // the frame being recorded (prepare to execute)
     // What changed since the last recorded frame (FroxelConstants::exposure.w).
     static constexpr std::uint32_t k_lights_changed = 1, k_volumes_changed = 2;
     std::uint32_t changed_ = 0;

@@ -12,7 +12,7 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
                   {"volumes", &r.volumes},
                   {"lights", &r.lights},
                   {"sky", &r.sky},
-                  {"cascades", &cascades},
+                  {"cascades", &cascades, rec.context().nearest_clamp_sampler()},
                   {"prev_media", &r.prev_media},
                   {"prev_radiance", &r.prev_radiance},
                   {"out_media", &r.media},
