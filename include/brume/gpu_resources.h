@@ -24,6 +24,7 @@ struct ImageDesc {
     std::uint32_t width = 1, height = 1, depth = 1, layers = 1;
     VkImageUsageFlags usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                               VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    std::uint32_t mips = 1;  // mip levels (a mip chain: each pass binds the levels it uses)
 };
 
 // What the recorder knows about a resource's last use, in recording order.
@@ -35,6 +36,15 @@ struct AccessState {
     VkPipelineStageFlags2 read_stages = 0;  // reads since the last write (for write-after-read)
 };
 
+// A range of an image's mip levels and array layers; the defaults cover the whole image.
+struct Subresources {
+    std::uint32_t base_mip = 0, mip_count = UINT32_MAX;  // UINT32_MAX: to the last level
+    std::uint32_t base_layer = 0, layer_count = UINT32_MAX;
+};
+
+// Images carry the access state per subresource (mip level x array layer), so that one
+// pass may read a level (or layer) while the next writes another, with barriers scoped to
+// exactly the levels and layers each use.
 class Image {
 public:
     Image() = default;
@@ -51,9 +61,19 @@ public:
     explicit operator bool() const { return image_ != VK_NULL_HANDLE; }
     VkImage handle() const { return image_; }
     VkImageView view() const { return view_; }
+    // A view of `range` only (created once, kept with the image), of the image's kind with
+    // layers (a 2D array; a single layer of one as a 2D view when `as_2d`).
+    VkImageView view(const Subresources& range, bool as_2d = false);
+    // `range` with UINT32_MAX counts resolved; throws brume::Error when it leaves the image.
+    Subresources resolve(const Subresources& range) const;
     const ImageDesc& desc() const { return desc_; }
     std::uint64_t bytes() const { return bytes_; }
-    AccessState& state() { return state_; }
+    // The access state of one subresource (the recorder's; hosts use assume_layout).
+    AccessState& state(std::uint32_t mip = 0, std::uint32_t layer = 0);
+    // The host used the image outside Brume since Brume last did: it is now in `layout`,
+    // and `stages` / `access` wrote it or changed its layout last (access 0: it only
+    // read it or made the change visible itself). Brume's next use waits on that.
+    void assume_layout(VkImageLayout layout, VkPipelineStageFlags2 stages, VkAccessFlags2 access);
     VkImageAspectFlags aspect() const;
     std::uint32_t texel_bytes() const;
 
@@ -66,7 +86,13 @@ private:
     bool owned_ = false;
     ImageDesc desc_;
     std::uint64_t bytes_ = 0;
-    AccessState state_;
+    std::vector<AccessState> states_;  // [mip * layers + layer]
+    struct View {
+        Subresources range;
+        bool as_2d = false;
+        VkImageView view = VK_NULL_HANDLE;
+    };
+    std::vector<View> views_;  // sub-range views, destroyed with the image
 };
 
 enum class MemoryUse { device, upload, readback };

@@ -83,6 +83,7 @@ void FrameGraph::allocate(Entry& e) {
         d.height = size.y;
         d.depth = size.z;
         d.layers = e.desc.layers;
+        d.mips = e.desc.mips;
         e.images[i] = gpu::Image::create(context_, d);
     }
     if (fresh) e.history_valid = e.written_last = false;  // a new pair holds no history

@@ -46,6 +46,7 @@ struct GraphImageDesc {
     glm::uvec3 extent{0};
     float scale = 1.0f;
     std::uint32_t layers = 1;
+    std::uint32_t mips = 1;  // a mip chain: passes bind the levels they use (gpu::Subresources)
 };
 
 // What a pass declares in its setup.

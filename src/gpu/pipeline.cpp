@@ -237,11 +237,17 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
         if (has(decos, DescriptorSet) && decos->at(DescriptorSet) != 0)
             throw Error(fmt::format("shader '{}': '{}' uses descriptor set {}, Brume uses set 0",
                                     name, var_name, decos->at(DescriptorSet)));
-        if (t->op == OpTypeArray || t->op == OpTypeRuntimeArray)
-            throw Error(fmt::format("shader '{}': '{}' is an array of resources, which Brume "
-                                    "does not bind",
+        if (t->op == OpTypeRuntimeArray)
+            throw Error(fmt::format("shader '{}': '{}' is an array of resources without a size, which "
+                                    "Brume does not bind (give it one)",
                                     name, var_name));
         BindingInfo b;
+        if (t->op == OpTypeArray) {
+            // A descriptor array: its element type is the resource, its length the count.
+            b.count = m.constants.at(t->operands[1]);
+            type_id = t->operands[0];
+            t = &m.types.at(type_id);
+        }
         b.binding = decos->at(Binding);
         b.name = var_name;
         if (t->op == OpTypeSampledImage) {
@@ -319,7 +325,7 @@ Pipeline::Pipeline(ContextState& state, const std::string& name) : state_(state)
 
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (const auto& b : reflection_.bindings) {
-        bindings.push_back({b.binding, descriptor_type(b.kind), 1, VK_SHADER_STAGE_COMPUTE_BIT,
+        bindings.push_back({b.binding, descriptor_type(b.kind), b.count, VK_SHADER_STAGE_COMPUTE_BIT,
                             nullptr});
     }
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};

@@ -22,6 +22,7 @@ enum class BindingKind { storage_image, sampled_image, storage_buffer, uniform_b
 struct BindingInfo {
     std::uint32_t binding = 0;
     BindingKind kind = BindingKind::storage_buffer;
+    std::uint32_t count = 1;  // a fixed-size array of resources (`uniform sampler2D t[4]`): 4
     bool reads = true;
     bool writes = true;
     // What a dispatch binds it by (gpu::Bind::name), unique within the shader: the variable's

@@ -101,6 +101,11 @@ Hazard hazard(const AccessState& st, VkPipelineStageFlags2 stage, bool write, bo
     return h;
 }
 
+bool same_state(const AccessState& a, const AccessState& b) {
+    return a.layout == b.layout && a.write_stages == b.write_stages && a.write_access == b.write_access &&
+           a.visible_stages == b.visible_stages && a.read_stages == b.read_stages;
+}
+
 void advance(AccessState& st, VkPipelineStageFlags2 stage, VkAccessFlags2 access, bool write,
              bool barrier_placed) {
     if (write) {
@@ -116,34 +121,53 @@ void advance(AccessState& st, VkPipelineStageFlags2 stage, VkAccessFlags2 access
 }  // namespace
 
 void Recorder::use_image(Image& image, VkPipelineStageFlags2 stage, VkAccessFlags2 access,
-                         bool write, VkImageLayout layout) {
-    AccessState& st = image.state();
-    const bool layout_change = st.layout != layout;
-    const Hazard h = hazard(st, stage, write, layout_change);
-    if (h.needed) {
-        VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        b.srcStageMask = h.src_stages;
-        b.srcAccessMask = h.src_access;
-        b.dstStageMask = stage;
-        b.dstAccessMask = access;
-        b.oldLayout = st.layout;
-        b.newLayout = layout;
-        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.image = image.handle();
-        b.subresourceRange = {image.aspect(), 0, 1, 0, image.desc().layers};
-        image_barriers_.push_back(b);
-    }
-    st.layout = layout;
-    if (layout_change && !write) {
-        // The transition is ordered before this reader; later readers in other stages
-        // still need a dependency on it.
-        st.write_stages = stage;
-        st.write_access = 0;
-        st.visible_stages = stage;
-        st.read_stages = stage;
-        return;
-    }
-    advance(st, stage, access, write, h.needed);
+                         bool write, VkImageLayout layout, const Subresources& range) {
+    const Subresources r = image.resolve(range);
+    // One barrier for the whole range when its subresources agree (the common case); else
+    // one per subresource, each from its own last use.
+    bool uniform = true;
+    const AccessState first = image.state(r.base_mip, r.base_layer);
+    for (std::uint32_t m = r.base_mip; m < r.base_mip + r.mip_count && uniform; ++m)
+        for (std::uint32_t l = r.base_layer; l < r.base_layer + r.layer_count; ++l)
+            if (!same_state(image.state(m, l), first)) {
+                uniform = false;
+                break;
+            }
+    auto use = [&](AccessState& st, std::uint32_t mip, std::uint32_t mips, std::uint32_t layer,
+                   std::uint32_t layers, bool place) {
+        const bool layout_change = st.layout != layout;
+        const Hazard h = hazard(st, stage, write, layout_change);
+        if (h.needed && place) {
+            VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+            b.srcStageMask = h.src_stages;
+            b.srcAccessMask = h.src_access;
+            b.dstStageMask = stage;
+            b.dstAccessMask = access;
+            b.oldLayout = st.layout;
+            b.newLayout = layout;
+            b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            b.image = image.handle();
+            b.subresourceRange = {image.aspect(), mip, mips, layer, layers};
+            image_barriers_.push_back(b);
+        }
+        st.layout = layout;
+        if (layout_change && !write) {
+            // The transition is ordered before this reader; later readers in other stages
+            // still need a dependency on it.
+            st.write_stages = stage;
+            st.write_access = 0;
+            st.visible_stages = stage;
+            st.read_stages = stage;
+            return;
+        }
+        advance(st, stage, access, write, h.needed);
+    };
+    for (std::uint32_t m = r.base_mip; m < r.base_mip + r.mip_count; ++m)
+        for (std::uint32_t l = r.base_layer; l < r.base_layer + r.layer_count; ++l) {
+            const bool whole = uniform && m == r.base_mip && l == r.base_layer;
+            use(image.state(m, l), uniform ? r.base_mip : m, uniform ? r.mip_count : 1, uniform ? r.base_layer : l,
+                uniform ? r.layer_count : 1, !uniform || whole);
+        }
 }
 
 void Recorder::use_buffer(Buffer& buffer, VkPipelineStageFlags2 stage, VkAccessFlags2 access,
@@ -222,6 +246,21 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
                                     info.name));
         const bool wants_image = info.kind == BindingKind::storage_image ||
                                  info.kind == BindingKind::sampled_image;
+        const bool array = !b.images.empty();
+        if (array || info.count > 1) {
+            if (!wants_image)
+                throw Error(fmt::format("pass '{}': binding '{}' is an array of buffers, which Brume does not bind",
+                                        pipeline.name(), info.name));
+            if (b.images.size() != info.count || b.image || b.buffer)
+                throw Error(fmt::format("pass '{}': binding '{}' is an array of {} images; {} given", pipeline.name(),
+                                        info.name, info.count,
+                                        array ? fmt::format("{}", b.images.size()) : std::string("one resource")));
+            for (std::size_t e = 0; e < b.images.size(); ++e)
+                if (!b.images[e])
+                    throw Error(fmt::format("pass '{}': binding '{}': element {} is null", pipeline.name(), info.name, e));
+            bound[index] = &b;
+            continue;
+        }
         if (wants_image != (b.image != nullptr) || (b.image && b.buffer) ||
             (!b.image && !b.buffer)) {
             const char* given = b.image && b.buffer ? "both an image and a buffer"
@@ -232,6 +271,11 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
                                     pipeline.name(), info.name, kind_name(info.kind),
                                     wants_image ? "an image" : "a buffer", given));
         }
+        if (b.image && info.kind == BindingKind::storage_image &&
+            b.image->resolve(b.range).mip_count != 1)
+            throw Error(fmt::format("pass '{}': storage image '{}' ('{}') must bind one mip level of its {}",
+                                    pipeline.name(), info.name, b.image->desc().name, b.image->desc().mips));
+        if (b.image) b.image->resolve(b.range);  // a range outside the image is refused here
         bound[index] = &b;
     }
     std::string unbound;
@@ -242,9 +286,13 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
                                 pipeline.name(), unbound));
 
     std::array<VkWriteDescriptorSet, k_max_bindings> writes;
-    std::array<VkDescriptorImageInfo, k_max_bindings> image_infos;
+    std::array<VkDescriptorImageInfo, k_max_bindings> image_infos;  // arrays' elements too
     std::array<VkDescriptorBufferInfo, k_max_bindings> buffer_infos;
-    std::size_t slot = 0;
+    std::size_t slot = 0, image_slot = 0;
+    std::size_t descriptors = 0;
+    for (const BindingInfo& info : refl.bindings) descriptors += info.count;
+    if (descriptors > k_max_bindings)
+        throw Error(fmt::format("pass '{}': {} descriptors, more than {}", pipeline.name(), descriptors, k_max_bindings));
     constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     for (std::size_t i = 0; i < refl.bindings.size(); ++i) {
         const BindingInfo* info = &refl.bindings[i];
@@ -257,20 +305,27 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
         if (info->writes) access |= VK_ACCESS_2_SHADER_WRITE_BIT;
         switch (info->kind) {
             case BindingKind::storage_image:
-                use_image(*b.image, cs, access, info->writes, VK_IMAGE_LAYOUT_GENERAL);
-                image_infos[slot] = {VK_NULL_HANDLE, b.image->view(), VK_IMAGE_LAYOUT_GENERAL};
-                w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-                w.pImageInfo = &image_infos[slot];
+            case BindingKind::sampled_image: {
+                const bool storage = info->kind == BindingKind::storage_image;
+                const VkImageLayout layout =
+                    storage ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+                const VkSampler sampler =
+                    storage ? VK_NULL_HANDLE : (b.sampler ? b.sampler : context_.linear_clamp_sampler());
+                w.descriptorType =
+                    storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+                w.pImageInfo = &image_infos[image_slot];
+                w.descriptorCount = info->count;
+                for (std::uint32_t e = 0; e < info->count; ++e) {
+                    Image& image = b.images.empty() ? *b.image : *b.images[e];
+                    const Subresources range = b.images.empty() ? b.range : Subresources{};
+                    if (storage) use_image(image, cs, access, info->writes, layout, range);
+                    else use_image(image, cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, false, layout, range);
+                    image_infos[image_slot++] = {sampler, b.images.empty() && b.ranged ? image.view(range, b.as_2d)
+                                                                                      : image.view(),
+                                                 layout};
+                }
                 break;
-            case BindingKind::sampled_image:
-                use_image(*b.image, cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, false,
-                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-                image_infos[slot] = {b.sampler ? b.sampler : context_.linear_clamp_sampler(),
-                                     b.image->view(),
-                                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-                w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-                w.pImageInfo = &image_infos[slot];
-                break;
+            }
             case BindingKind::storage_buffer:
                 use_buffer(*b.buffer, cs, access, info->writes);
                 buffer_infos[slot] = {b.buffer->handle(), 0, VK_WHOLE_SIZE};
@@ -317,7 +372,7 @@ void Recorder::clear_image(Image& image, glm::vec4 value) {
     color.float32[1] = value.y;
     color.float32[2] = value.z;
     color.float32[3] = value.w;
-    VkImageSubresourceRange range{image.aspect(), 0, 1, 0, image.desc().layers};
+    VkImageSubresourceRange range{image.aspect(), 0, image.desc().mips, 0, image.desc().layers};
     vkCmdClearColorImage(cmd_, image.handle(), VK_IMAGE_LAYOUT_GENERAL, &color, 1, &range);
 }
 
@@ -333,7 +388,7 @@ VkBufferImageCopy whole_image(const Image& image) {
 void Recorder::copy_buffer_to_image(Buffer& src, Image& dst) {
     use_buffer(src, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false);
     use_image(dst, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true,
-              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {0, 1});  // copies move mip 0
     flush_barriers();
     const VkBufferImageCopy region = whole_image(dst);
     vkCmdCopyBufferToImage(cmd_, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
@@ -342,7 +397,7 @@ void Recorder::copy_buffer_to_image(Buffer& src, Image& dst) {
 
 void Recorder::copy_image_to_buffer(Image& src, Buffer& dst) {
     use_image(src, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false,
-              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, {0, 1});
     use_buffer(dst, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true);
     flush_barriers();
     const VkBufferImageCopy region = whole_image(src);
@@ -369,8 +424,7 @@ void Recorder::release_to_host(Image& image, VkImageLayout layout, VkPipelineSta
     use_image(image, stages, access, (access & k_write_bits) != 0, layout);
     flush_barriers();
     // From here on the host owns the image's synchronisation; assume it wrote it.
-    image.state() = AccessState{layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                VK_ACCESS_2_MEMORY_WRITE_BIT, 0, 0};
+    image.assume_layout(layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
 }
 
 void Recorder::begin_pass(std::string_view name) {

@@ -28,13 +28,27 @@ struct Bind {
     Bind(std::string_view binding_name, Image* bound_image,
          VkSampler image_sampler = VK_NULL_HANDLE)
         : name(binding_name), image(bound_image), sampler(image_sampler) {}
+    // Only `range` of the image (a mip level of a chain, a layer of an array): its view,
+    // and barriers scoped to it. as_2d: a single layer of an array as a 2D image.
+    Bind(std::string_view binding_name, Image* bound_image, Subresources image_range, bool as_2d_view = false,
+         VkSampler image_sampler = VK_NULL_HANDLE)
+        : name(binding_name), image(bound_image), sampler(image_sampler), range(image_range),
+          ranged(true), as_2d(as_2d_view) {}
     Bind(std::string_view binding_name, Buffer* bound_buffer)
         : name(binding_name), buffer(bound_buffer) {}
+    // A descriptor array (`uniform sampler2D textures[4]`): one image per element, in order;
+    // the span must outlive the dispatch call.
+    Bind(std::string_view binding_name, std::span<Image* const> bound_images, VkSampler image_sampler = VK_NULL_HANDLE)
+        : name(binding_name), images(bound_images), sampler(image_sampler) {}
 
     std::string_view name;  // must outlive the dispatch call (a literal, in practice)
     Image* image = nullptr;
     Buffer* buffer = nullptr;
+    std::span<Image* const> images;      // a descriptor array
     VkSampler sampler = VK_NULL_HANDLE;  // sampled images: the context's linear clamp if null
+    Subresources range;                  // the whole image unless `ranged`
+    bool ranged = false;
+    bool as_2d = false;
 };
 
 class Recorder {
@@ -86,7 +100,7 @@ public:
 
 private:
     void use_image(Image& image, VkPipelineStageFlags2 stage, VkAccessFlags2 access, bool write,
-                   VkImageLayout layout);
+                   VkImageLayout layout, const Subresources& range = {});
     void use_buffer(Buffer& buffer, VkPipelineStageFlags2 stage, VkAccessFlags2 access, bool write);
     void flush_barriers();
 

@@ -43,6 +43,58 @@ std::uint32_t format_bytes(VkFormat format) {
 
 std::uint32_t Image::texel_bytes() const { return format_bytes(desc_.format); }
 
+void Image::assume_layout(VkImageLayout layout, VkPipelineStageFlags2 stages, VkAccessFlags2 access) {
+    for (AccessState& st : states_) {
+        st = AccessState{};
+        st.layout = layout;
+        // The next use waits on `stages` (a layout change is a write to wait on even with
+        // no access of its own).
+        st.write_stages = stages;
+        st.write_access = access;
+    }
+}
+
+AccessState& Image::state(std::uint32_t mip, std::uint32_t layer) {
+    if (mip >= desc_.mips || layer >= desc_.layers)
+        throw Error(fmt::format("image '{}': no subresource mip {} layer {}", desc_.name, mip, layer));
+    return states_[std::size_t(mip) * desc_.layers + layer];
+}
+
+Subresources Image::resolve(const Subresources& r) const {
+    Subresources out = r;
+    if (out.mip_count == UINT32_MAX && out.base_mip < desc_.mips) out.mip_count = desc_.mips - out.base_mip;
+    if (out.layer_count == UINT32_MAX && out.base_layer < desc_.layers) out.layer_count = desc_.layers - out.base_layer;
+    if (out.mip_count == 0 || out.layer_count == 0 || out.base_mip + std::uint64_t(out.mip_count) > desc_.mips ||
+        out.base_layer + std::uint64_t(out.layer_count) > desc_.layers)
+        throw Error(fmt::format("image '{}': mips {}+{} layers {}+{} outside its {} mips and {} layers", desc_.name,
+                                r.base_mip, r.mip_count, r.base_layer, r.layer_count, desc_.mips, desc_.layers));
+    return out;
+}
+
+VkImageView Image::view(const Subresources& range, bool as_2d) {
+    const Subresources r = resolve(range);
+    if (r.base_mip == 0 && r.mip_count == desc_.mips && r.base_layer == 0 && r.layer_count == desc_.layers && !as_2d)
+        return view_;
+    for (const View& v : views_)
+        if (v.as_2d == as_2d && v.range.base_mip == r.base_mip && v.range.mip_count == r.mip_count &&
+            v.range.base_layer == r.base_layer && v.range.layer_count == r.layer_count)
+            return v.view;
+    if (as_2d && r.layer_count != 1)
+        throw Error(fmt::format("image '{}': a 2D view covers one layer, {} asked", desc_.name, r.layer_count));
+    VkImageViewCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    info.image = image_;
+    info.viewType = desc_.kind == ImageKind::image3d ? VK_IMAGE_VIEW_TYPE_3D
+                    : desc_.kind == ImageKind::image2d_array && !as_2d ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
+                                                                       : VK_IMAGE_VIEW_TYPE_2D;
+    info.format = desc_.format;
+    info.subresourceRange = {aspect(), r.base_mip, r.mip_count, r.base_layer, r.layer_count};
+    View v{r, as_2d, VK_NULL_HANDLE};
+    check_vk(vkCreateImageView(context_->device(), &info, nullptr, &v.view),
+             fmt::format("vkCreateImageView '{}' (a sub-range)", desc_.name).c_str());
+    views_.push_back(v);
+    return v.view;
+}
+
 VkImageAspectFlags Image::aspect() const {
     switch (desc_.format) {
         case VK_FORMAT_D32_SFLOAT:
@@ -71,7 +123,13 @@ Image Image::create(Context& context, const ImageDesc& desc) {
     info.imageType = desc.kind == ImageKind::image3d ? VK_IMAGE_TYPE_3D : VK_IMAGE_TYPE_2D;
     info.format = desc.format;
     info.extent = {desc.width, desc.height, desc.kind == ImageKind::image3d ? desc.depth : 1u};
-    info.mipLevels = 1;
+    std::uint32_t max_mips = 1;
+    for (std::uint32_t m = std::max({desc.width, desc.height, desc.kind == ImageKind::image3d ? desc.depth : 1u}); m > 1; m /= 2)
+        ++max_mips;
+    if (desc.mips == 0 || desc.mips > max_mips)
+        throw Error(fmt::format("image '{}': {} mip levels, 1 to {} for {}x{}x{}", desc.name, desc.mips, max_mips,
+                                desc.width, desc.height, desc.depth));
+    info.mipLevels = desc.mips;
     info.arrayLayers = desc.kind == ImageKind::image2d_array ? desc.layers : 1u;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -98,8 +156,9 @@ Image Image::create(Context& context, const ImageDesc& desc) {
                     : desc.kind == ImageKind::image2d_array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
                                                             : VK_IMAGE_VIEW_TYPE_2D;
     view.format = desc.format;
-    view.subresourceRange = {img.aspect(), 0, 1, 0, info.arrayLayers};
+    view.subresourceRange = {img.aspect(), 0, desc.mips, 0, info.arrayLayers};
     check_vk(vkCreateImageView(s.device, &view, nullptr, &img.view_), "vkCreateImageView");
+    img.states_.assign(std::size_t(desc.mips) * info.arrayLayers, AccessState{});
     s.track(reinterpret_cast<std::uint64_t>(img.image_), {desc.name, "image", img.bytes_});
     return img;
 }
@@ -114,14 +173,18 @@ Image Image::adopt(Context& context, VkImage image, VkImageView view, const Imag
     img.view_ = view;
     img.desc_ = desc;
     img.owned_ = false;
-    img.state_.layout = current_layout;
+    if (desc.mips == 0 || desc.layers == 0)
+        throw Error(fmt::format("Image::adopt '{}': mips and layers must be at least 1", desc.name));
     // The host may have written it with any stage before handing it over.
-    img.state_.write_stages = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-    img.state_.write_access = VK_ACCESS_2_MEMORY_WRITE_BIT;
+    img.states_.assign(std::size_t(desc.mips) * desc.layers, AccessState{});
+    img.assume_layout(current_layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
     return img;
 }
 
 void Image::release() {
+    if (context_)
+        for (const View& v : views_) vkDestroyImageView(context_->device(), v.view, nullptr);
+    views_.clear();
     if (context_ && owned_) {
         ContextState& s = context_->state();
         s.untrack(reinterpret_cast<std::uint64_t>(image_));
@@ -149,7 +212,9 @@ Image& Image::operator=(Image&& o) noexcept {
         owned_ = o.owned_;
         desc_ = o.desc_;
         bytes_ = o.bytes_;
-        state_ = o.state_;
+        states_ = std::move(o.states_);
+        views_ = std::move(o.views_);
+        o.views_.clear();
     }
     return *this;
 }
