@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "brume/scene_validate.h"
 
 namespace brume {
 
@@ -49,13 +50,6 @@ void check_image(const VolumetricsDesc& desc, const gpu::Image* image, const std
         fail(field, fmt::format("is {}x{}, the context renders {}x{}", d.width, d.height, desc.width, desc.height));
     if (d.format != format)
         fail(field, fmt::format("is {}, the context was created for {}", describe(d.format), describe(format)));
-}
-
-void check_light(const glm::vec3& direction, const glm::vec3& color, float illuminance, const std::string& field) {
-    if (!finite3(direction) || !(glm::length(direction) > 0.0f)) fail(field + ".direction", "must be finite and not zero");
-    if (!finite3(color) || color.x < 0.0f || color.y < 0.0f || color.z < 0.0f)
-        fail(field + ".color", "must be finite and not negative");
-    if (!std::isfinite(illuminance) || illuminance < 0.0f) fail(field + ".illuminance_lux", "must be finite and not negative");
 }
 
 }  // namespace
@@ -108,14 +102,9 @@ void check_frame(const VolumetricsDesc& desc, const VolumetricsFrame& frame) {
     if (!std::isfinite(frame.clock.delta_time_s) || frame.clock.delta_time_s < 0.0f)
         fail("frame.clock.delta_time_s", "must be finite and not negative");
 
-    check_light(frame.sun.direction, frame.sun.color, frame.sun.illuminance_lux, "frame.sun");
-    if (!(frame.sun.angular_radius_deg > 0.0f && frame.sun.angular_radius_deg < 90.0f))
-        fail("frame.sun.angular_radius_deg", "must lie in (0, 90)");
-    if (frame.moon.enabled || frame.cascades.moon) {
-        check_light(frame.moon.direction, frame.moon.color, frame.moon.illuminance_lux, "frame.moon");
-        if (!(frame.moon.angular_radius_deg > 0.0f && frame.moon.angular_radius_deg < 90.0f))
-            fail("frame.moon.angular_radius_deg", "must lie in (0, 90)");
-    }
+    // The lights and media are held to the scene file's rules (brume/scene_validate.h).
+    validate(frame.sun, "frame.sun");
+    if (frame.moon.enabled || frame.cascades.moon) validate(frame.moon, "frame.moon");
 
     const ShadowCascades& c = frame.cascades;
     if (!c.image) {
@@ -149,62 +138,16 @@ void check_frame(const VolumetricsDesc& desc, const VolumetricsFrame& frame) {
 
     if (frame.point_lights.size() > SceneLimits::max_point_lights)
         fail("frame.point_lights", fmt::format("{} lights, at most {}", frame.point_lights.size(), SceneLimits::max_point_lights));
-    for (std::size_t i = 0; i < frame.point_lights.size(); ++i) {
-        const PointLight& l = frame.point_lights[i];
-        const std::string field = fmt::format("frame.point_lights[{}]", i);
-        if (!finite3(l.position)) fail(field + ".position", "not finite");
-        if (!finite3(l.color) || l.color.x < 0.0f || l.color.y < 0.0f || l.color.z < 0.0f)
-            fail(field + ".color", "must be finite and not negative");
-        if (!std::isfinite(l.intensity_cd) || l.intensity_cd < 0.0f)
-            fail(field + ".intensity_cd", "must be finite and not negative");
-        if (!std::isfinite(l.range_m) || !(l.range_m > 0.0f)) fail(field + ".range_m", "must be positive and finite");
-    }
+    for (std::size_t i = 0; i < frame.point_lights.size(); ++i)
+        validate(frame.point_lights[i], fmt::format("frame.point_lights[{}]", i));
 
-    const HeightFogDesc& fog = frame.media.height_fog;
-    if (fog.enabled) {
-        if (!std::isfinite(fog.density_per_m) || fog.density_per_m < 0.0f)
-            fail("frame.media.height_fog.density_per_m", "must be finite and not negative");
-        if (!std::isfinite(fog.falloff_per_m) || fog.falloff_per_m < 0.0f)
-            fail("frame.media.height_fog.falloff_per_m", "must be finite and not negative");
-        if (!std::isfinite(fog.base_height_m)) fail("frame.media.height_fog.base_height_m", "not finite");
-        if (!finite3(fog.albedo) || glm::any(glm::lessThan(fog.albedo, glm::vec3(0.0f))) ||
-            glm::any(glm::greaterThan(fog.albedo, glm::vec3(1.0f))))
-            fail("frame.media.height_fog.albedo", "must lie in [0, 1]");
-        for (float g : {fog.phase.g0, fog.phase.g1})
-            if (!(g > -1.0f && g < 1.0f)) fail("frame.media.height_fog.phase", "g must lie in (-1, 1)");
-        if (!(fog.phase.w >= 0.0f && fog.phase.w <= 1.0f))
-            fail("frame.media.height_fog.phase", "the lobe weight must lie in [0, 1]");
-    }
+    if (frame.media.height_fog.enabled) validate(frame.media.height_fog, "frame.media.height_fog");
     for (const auto& [v, name] : {std::pair{frame.media.sky_luminance, "sky_luminance"},
                                   std::pair{frame.media.ground_luminance, "ground_luminance"}})
         if (!finite3(v) || v.x < 0.0f || v.y < 0.0f || v.z < 0.0f)
             fail(fmt::format("frame.media.{}", name), "must be finite and not negative");
 
-    const AtmosphereDesc& a = frame.media.atmosphere;
-    if (a.enabled) {
-        const std::string f = "frame.media.atmosphere";
-        if (!std::isfinite(a.bottom_radius_m) || !(a.bottom_radius_m > 0.0) || !std::isfinite(a.top_radius_m) ||
-            !(a.top_radius_m > a.bottom_radius_m))
-            fail(f + ".top_radius_m", "the radii must be finite with top > bottom > 0");
-        for (const auto& [v, name] : {std::pair{a.rayleigh_scattering, "rayleigh_scattering"},
-                                      std::pair{a.mie_scattering, "mie_scattering"},
-                                      std::pair{a.mie_extinction, "mie_extinction"},
-                                      std::pair{a.ozone_absorption, "ozone_absorption"},
-                                      std::pair{a.ground_albedo, "ground_albedo"}})
-            if (!finite3(v) || v.x < 0.0f || v.y < 0.0f || v.z < 0.0f)
-                fail(fmt::format("{}.{}", f, name), "must be finite and not negative");
-        if (glm::any(glm::lessThan(a.mie_extinction, a.mie_scattering)))
-            fail(f + ".mie_extinction", "must not be below the Mie scattering");
-        for (const auto& [v, name] : {std::pair{a.rayleigh_scale_height_m, "rayleigh_scale_height_m"},
-                                      std::pair{a.mie_scale_height_m, "mie_scale_height_m"},
-                                      std::pair{a.ozone_half_width_m, "ozone_half_width_m"}})
-            if (!std::isfinite(v) || !(v > 0.0f)) fail(fmt::format("{}.{}", f, name), "must be positive and finite");
-        if (!(a.mie_g > -1.0f && a.mie_g < 1.0f)) fail(f + ".mie_g", "must lie in (-1, 1)");
-        if (!std::isfinite(a.ozone_peak_altitude_m)) fail(f + ".ozone_peak_altitude_m", "not finite");
-        // An observer may be above the atmosphere, never inside the planet.
-        if (!std::isfinite(a.origin_altitude_m) || !(double(a.origin_altitude_m) > -a.bottom_radius_m))
-            fail(f + ".origin_altitude_m", "must be finite and above the planet's centre");
-    }
+    if (frame.media.atmosphere.enabled) validate(frame.media.atmosphere, "frame.media.atmosphere");
 }
 
 }  // namespace brume

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "brume/scene_validate.h"
 #include "froxel/froxel_passes.h"
 #include "gpu/context_state.h"
 
@@ -25,8 +26,6 @@ FroxelSettings froxel_settings(Quality quality) {
 
 namespace {
 
-bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 // Radical inverse of i in `base`: the Halton sequence.
 float halton(std::uint32_t i, std::uint32_t base) {
     float f = 1.0f, r = 0.0f;
@@ -41,35 +40,8 @@ float halton(std::uint32_t i, std::uint32_t base) {
 
 }  // namespace
 
-void validate_fog_volume(const MediumVolume& v, const std::string& where) {
-    auto fail = [&](const char* key, const std::string& why) {
-        throw Error(fmt::format("{}: {}: {}", where, key, why));
-    };
-    if (!finite3(v.center)) fail("center", "not finite");
-    if (v.shape == VolumeShape::box) {
-        if (!finite3(v.half_extents)) fail("half_extents", "not finite");
-        if (!(v.half_extents.x > 0.0f && v.half_extents.y > 0.0f && v.half_extents.z > 0.0f))
-            fail("half_extents", "must be positive");
-        if (!std::isfinite(v.rotation_x_deg) || !std::isfinite(v.rotation_y_deg) || !std::isfinite(v.rotation_z_deg))
-            fail("rotation", "not finite");
-    } else if (v.shape == VolumeShape::sphere) {
-        if (!std::isfinite(v.radius_m) || !(v.radius_m > 0.0f)) fail("radius", "must be positive and finite");
-    } else {
-        fail("shape", "unknown shape");
-    }
-    auto coefficient = [&](const glm::vec3& c, const char* key) {
-        if (!finite3(c)) fail(key, "not finite");
-        if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) fail(key, "must not be negative");
-    };
-    if (!std::isfinite(v.density) || v.density < 0.0f) fail("density", "must be finite and not negative");
-    if (!std::isfinite(v.falloff_m) || v.falloff_m < 0.0f) fail("falloff", "must be finite and not negative");
-    coefficient(v.sigma_s, "scattering");
-    coefficient(v.sigma_a, "absorption");
-    coefficient(v.emission, "emission");
-    for (float g : {v.phase.g0, v.phase.g1})
-        if (!(g > -1.0f && g < 1.0f)) fail("phase", "g must lie in (-1, 1)");
-    if (!(v.phase.w >= 0.0f && v.phase.w <= 1.0f)) fail("phase", "the lobe weight must lie in [0, 1]");
-}
+// The scene file's rules (brume/scene_validate.h), so that the API refuses what a file would.
+void validate_fog_volume(const MediumVolume& v, const std::string& where) { validate(v, where); }
 
 glm::quat fog_volume_orientation(const MediumVolume& v) {
     if (v.shape != VolumeShape::box) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);

@@ -69,7 +69,7 @@ inline FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, co
     return b;
 }
 
-// Checks a fog volume as the API receives it (the scene file's checks are scene_file.cpp's):
+// Checks a fog volume as the API receives it, by the scene file's own rules (brume/scene_validate.h):
 // throws brume::Error naming `where` (e.g. "fog volume 3") and the field when a size is not
 // positive, a coordinate, coefficient or emission not finite or a coefficient negative.
 void validate_fog_volume(const MediumVolume& volume, const std::string& where);

@@ -15,14 +15,13 @@
 #include <string>
 
 #include "brume/scene.h"
+#include "brume/scene_keys.h"  // k_max_camera_keys and the format's other limits
 
 namespace brume::scene {
 
 // Scene files larger than this are refused before they are read: the DOM of a JSON file
 // costs several times its size in memory, and no legitimate scene comes close.
 inline constexpr std::size_t k_max_scene_file_bytes = 16u << 20;
-// Camera path keys: far more than any hand-written or exported path needs.
-inline constexpr std::size_t k_max_camera_keys = 65536;
 // Objects and arrays nested deeper than this are refused (the format itself needs 5).
 inline constexpr int k_max_json_depth = 64;
 

@@ -15,11 +15,9 @@
 #include <glm/glm.hpp>
 
 #include "brume/scene.h"
+#include "brume/scene_keys.h"  // k_max_terrain_octaves
 
 namespace brume::scene {
-
-// Procedural noise octaves: 2^-16 of the feature size is below any texel.
-inline constexpr int k_max_terrain_octaves = 16;
 
 struct Heightfield {
     std::uint32_t width = 0, height = 0;

@@ -1,0 +1,176 @@
+// The "media" section: the height fog and the medium volumes, with their phase functions
+// and density textures.
+#include <cstdint>
+
+#include "brume/scene_checks.h"
+#include "brume/scene_keys.h"
+#include "scene/density_texture.h"
+#include "scene/scene_sections.h"
+#include "scene/terrain.h"
+
+namespace brume::scene {
+
+using reader::Obj;
+
+namespace {
+
+// {"g0": ..., "g1": ..., "w": ...}: mix(HG(g0), HG(g1), w); every key optional.
+void parse_phase(const Obj& o, PhaseDesc& p) {
+    o.allow();
+    // The open range of g also refuses a value such as 0.99999999 that rounds to 1 as a float.
+    o.opt("g0", p.g0);
+    o.opt("g1", p.g1);
+    o.opt("w", p.w);
+    check(p, reader::FileReport(o));
+}
+
+void parse_height_fog(const Obj& o, HeightFogDesc& f) {
+    const std::string why =
+        "applies to media volumes; height fog is given by \"density\" (its extinction "
+        "at base_height) and \"albedo\"";
+    o.allow({{"scattering", why}, {"absorption", why}, {"emission", why}});
+    f.enabled = true;  // the object's presence enables the fog
+    // Required: a fog without a density would silently be no fog at all.
+    f.density_per_m = o.req_float("density");
+    o.opt("falloff", f.falloff_per_m);
+    o.opt("base_height", f.base_height_m);
+    o.opt("albedo", f.albedo);
+    if (const reader::json* v = o.find("phase")) {
+        parse_phase(Obj(o.ctx(), *v, o.child("phase"), sections::phase), f.phase);
+    }
+    check(f, reader::FileReport(o));
+}
+
+void parse_density_texture(const Obj& d, DensityTextureUse& t, const std::string& base_dir) {
+    const reader::Ctx& ctx = d.ctx();
+    d.allow();
+    const std::string file_ptr = d.child("file");
+    t.file = reader::read_string(ctx, d.require("file", "a greyscale PNG"), file_ptr);
+    if (t.file.empty()) ctx.fail(file_ptr, "must be a non-empty path to a greyscale PNG");
+    if (!d.has("slices")) {
+        ctx.fail(
+            d.child("slices"),
+            "required key is missing: the number of z-slices stacked top to bottom in the PNG");
+    }
+    d.opt("slices", t.slices);
+    d.opt("scale", t.scale);
+    d.opt("offset", t.offset);
+    d.opt("scroll", t.scroll);
+    const std::string resolved = resolve_scene_path(base_dir, t.file);
+    t.texture = load_density_texture(resolved, t.slices, ctx.source + ": " + file_ptr);
+    check(t, reader::FileReport(d));
+}
+
+void parse_medium_volume(const Obj& any, MediumVolume& m, const std::string& base_dir) {
+    const reader::Ctx& ctx = any.ctx();
+    // Keys of surfaces or of the fog that people reach for: refused with the reason.
+    const std::string coefficients =
+        "does not apply to a medium volume: give \"scattering\" (sigma_s) and "
+        "\"absorption\" (sigma_a) in 1/m";
+    std::vector<std::pair<std::string_view, std::string>> misplaced = {
+        {"albedo", coefficients + "; its albedo is scattering / (scattering + absorption)"},
+        {"op", "does not apply to a medium volume: overlapping media add their coefficients"},
+    };
+    // A misspelt "shape" is reported as the typo, not as missing.
+    if (!any.has("shape")) {
+        any.allow_keys(reader::key_union({&sections::medium_box, &sections::medium_sphere}),
+                       misplaced);
+    }
+    m.shape = reader::read_enum(ctx, any.require("shape", "one of: box, sphere"),
+                                any.child("shape"), "shape",
+                                {std::pair{std::string_view("box"), VolumeShape::box},
+                                 std::pair{std::string_view("sphere"), VolumeShape::sphere}});
+    const std::string_view shape = volume_shape_name(m.shape);
+    // Keys of the other shape are refused with that reason rather than as unknown.
+    const auto not_for = [&](std::string_view key, std::string_view owners) {
+        return std::pair{key, std::string("does not apply to a ") + std::string(shape) +
+                                  " (it is a key of: " + std::string(owners) + ")"};
+    };
+    const bool box = m.shape == VolumeShape::box;
+    if (box) {
+        misplaced.push_back(not_for("radius", "sphere"));
+    } else {
+        misplaced.push_back(not_for("half_extents", "box"));
+        misplaced.push_back(not_for("rotation_y", "box"));
+        misplaced.push_back(not_for("rotation", "box"));
+    }
+    const Obj o = any.as(box ? sections::medium_box : sections::medium_sphere);
+    reader::ReadLog::note(o.section(), "shape");  // the shape read above chose this section
+    o.allow(misplaced);
+    m.center = o.req_vec3("center");
+    if (box) {
+        m.half_extents = o.req_vec3("half_extents");
+        if (o.has("rotation") && o.has("rotation_y")) {
+            ctx.fail(o.child("rotation_y"),
+                     "give either \"rotation\" ([x, y, z] degrees) or \"rotation_y\", not both");
+        }
+        o.opt("rotation_y", m.rotation_y_deg);
+        if (o.has("rotation")) {
+            glm::vec3 r(0.0f);
+            o.opt("rotation", r);
+            m.rotation_x_deg = r.x;
+            m.rotation_y_deg = r.y;
+            m.rotation_z_deg = r.z;
+        }
+    } else {
+        m.radius_m = o.req_float("radius");
+    }
+    o.opt("density", m.density);
+    o.opt("falloff", m.falloff_m);
+    if (!o.has("scattering") && !o.has("absorption")) {
+        ctx.fail(o.child("scattering"),
+                 "required key is missing: a medium volume needs \"scattering\" and/or "
+                 "\"absorption\" (both default to 0, which would leave it without effect)");
+    }
+    o.opt("scattering", m.sigma_s);
+    o.opt("absorption", m.sigma_a);
+    o.opt("emission", m.emission);
+    if (const reader::json* t = o.find("density_texture"); t != nullptr && !t->is_null()) {
+        parse_density_texture(Obj(ctx, *t, o.child("density_texture"), sections::density_texture),
+                              m.density_texture, base_dir);
+    }
+    if (const reader::json* v = o.find("phase"))
+        parse_phase(Obj(ctx, *v, o.child("phase"), sections::phase), m.phase);
+    // Emission only where there is absorption, and what the parts checked.
+    check(m, reader::FileReport(o));
+}
+
+}  // namespace
+
+void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
+    const reader::Ctx& ctx = o.ctx();
+    o.allow();
+    const reader::json* fog = o.find("height_fog");
+    if (fog == nullptr || fog->is_null()) {
+        media.height_fog.enabled = false;
+    } else {
+        parse_height_fog(Obj(ctx, *fog, o.child("height_fog"), sections::height_fog),
+                         media.height_fog);
+    }
+    const reader::json* volumes = o.find("volumes");
+    if (volumes == nullptr) return;
+    const std::string ptr = o.child("volumes");
+    reader::check_array(ctx, *volumes, ptr, "medium volumes", sections::media.key("volumes"),
+                        "SceneLimits::max_medium_volumes");
+    media.volumes.reserve(volumes->size());
+    for (std::size_t i = 0; i < volumes->size(); ++i) {
+        MediumVolume m;
+        parse_medium_volume(
+            Obj(ctx, (*volumes)[i], reader::index_pointer(ptr, i), sections::medium_box), m,
+            base_dir);
+        media.volumes.push_back(m);
+    }
+    std::uint64_t texels = 0;
+    for (std::size_t i = 0; i < media.volumes.size(); ++i) {
+        if (!media.volumes[i].density_texture.texture) continue;
+        texels += media.volumes[i].density_texture.texture->texels.size();
+        if (texels > SceneLimits::max_density_texels) {
+            ctx.fail(reader::index_pointer(ptr, i) + "/density_texture",
+                     "the density textures hold more than " +
+                         std::to_string(SceneLimits::max_density_texels) +
+                         " texels in all (SceneLimits::max_density_texels)");
+        }
+    }
+}
+
+}  // namespace brume::scene
