@@ -25,6 +25,7 @@
 #include "froxel/froxel_volume.h"
 #include "io/gpu_readback.h"
 #include "atmosphere/atmosphere_luts.h"
+#include "demo/host_state.h"
 #include "gpu/recorder.h"
 #include "reference/reference_renderer.h"
 #include "brume/error.h"
@@ -67,6 +68,82 @@ void BM_RecordFrame(benchmark::State& state) {
     vkDestroyCommandPool(ctx.device(), pool, nullptr);
 }
 BENCHMARK(BM_RecordFrame)->Args({480, 270})->Args({1920, 1080})->Unit(benchmark::kMicrosecond);
+
+// CPU cost of VolumetricsContext::record alone (the engine-facing part: frame checks,
+// constants, culling, uploads, the graph's passes), per feature set, at 1920x1080:
+//   0 sky only (atmosphere, no froxel volume); 1 froxel fog (height fog and a fog volume, no
+//   atmosphere); 2 the default scene (atmosphere, height fog, a volume, a lamp);
+//   3 the default scene with 1024 injected fog volumes.
+void BM_RecordVolumetrics(benchmark::State& state) {
+    auto& ctx = context();
+    constexpr std::uint32_t w = 1920, h = 1080;
+    const int set = int(state.range(0));
+    brume::Scene scene = brume::scene::default_scene();
+    if (set == 1) scene.atmosphere.enabled = false;
+    if (set == 3)
+        for (int i = 0; i < 1024; ++i) {
+            brume::MediumVolume v = scene.media.volumes.empty() ? brume::MediumVolume{} : scene.media.volumes[0];
+            v.shape = brume::VolumeShape::sphere;
+            v.radius_m = 2.0f;
+            v.center = glm::vec3(float(i % 32) * 6.0f - 96.0f, 3.0f, float(i / 32) * 6.0f - 96.0f);
+            v.sigma_s = glm::vec3(0.05f);
+            v.density_texture = {};
+            scene.media.volumes.push_back(v);
+        }
+    brume::HostScene host(ctx, scene, w, h);  // the images, cascades and camera of a frame
+    host.set_froxel_fog(set != 0);
+    ctx.state().immediate([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
+    brume::VolumetricsDesc desc;
+    desc.context = &ctx;
+    desc.quality = scene.quality;
+    desc.width = w;
+    desc.height = h;
+    desc.depth_format = VK_FORMAT_R32_SFLOAT;
+    auto volumetrics = brume::VolumetricsContext::create(desc);
+    brume::VolumetricsOptions options;
+    options.froxel_fog = set != 0;
+    volumetrics->set_options(options);
+    const brume::CameraState& cam = host.camera();
+    brume::VolumetricsFrame f;
+    f.depth = &host.depth();
+    f.color = &host.color();
+    f.camera = f.previous_camera = {cam.view, cam.proj, cam.jitter_px};
+    f.sun = scene.sun;
+    f.moon = scene.moon;
+    f.cascades = host.state().shadow_cascades;
+    f.point_lights = scene.lights;
+    f.media.height_fog = scene.media.height_fog;
+    f.media.fog_volumes = scene.media.volumes;
+    f.media.atmosphere = scene.atmosphere;
+    f.media.sky_luminance = scene.sky_luminance;
+    f.media.ground_luminance = scene.ground_luminance;
+    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool_info.queueFamilyIndex = ctx.queue_family();
+    VkCommandPool pool;
+    vkCreateCommandPool(ctx.device(), &pool_info, nullptr, &pool);
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = pool;
+    alloc.commandBufferCount = 1;
+    VkCommandBuffer cmd;
+    vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd);
+    std::uint64_t frame = 0;
+    auto record = [&] {
+        vkResetCommandBuffer(cmd, 0);
+        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+        vkBeginCommandBuffer(cmd, &begin);
+        f.command_buffer = cmd;
+        f.camera_cut = frame == 0;
+        f.clock = {double(frame) / 30.0, 1.0f / 30.0f, std::uint32_t(frame), frame};
+        ++frame;
+        volumetrics->record(f);
+        vkEndCommandBuffer(cmd);
+    };
+    record();  // the first frame declares the graph and allocates
+    for (auto _ : state) record();
+    vkDestroyCommandPool(ctx.device(), pool, nullptr);
+}
+BENCHMARK(BM_RecordVolumetrics)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 
 // The reference renderer: samples per second per core, and how long it takes to bring the
 // image's standard error under 1% of its mean luminance (spp doubling from 2).

@@ -15,7 +15,9 @@ namespace brume::gpu {
 // their device; Context::adopt() checks them and throws brume::Error naming what is missing.
 //   - Vulkan 1.3 with synchronization2 (barriers are derived and recorded as VkDependencyInfo);
 //   - VK_KHR_push_descriptor (passes bind resources without descriptor pools);
-//   - a queue with compute support; timestamps are optional (timings read 0 without them).
+//   - a queue with compute support; timestamps are optional (timings read 0 without them);
+//     a gpu::GpuTimer also needs the Vulkan 1.2 feature hostQueryReset (its reset is a host
+//     query reset).
 std::vector<const char*> required_device_extensions();
 
 struct ContextOptions {

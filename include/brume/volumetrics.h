@@ -121,8 +121,10 @@ struct VolumetricsFrame {
     gpu::Image* motion = nullptr;   // optional: RG16F pixels to the previous frame (unused yet)
     gpu::Image* color = nullptr;    // the engine's HDR colour
     gpu::Image* output = nullptr;   // ColorOutput::separate: where the composite goes
-    // The engine's images are handed back in this layout, visible to these stages and
-    // accesses of its next work.
+    // The engine's images (and the fog AOVs) are handed back in this layout, visible to
+    // these stages and accesses of its next work. An engine that then uses one of its
+    // images elsewhere tells Brume its new state with gpu::Image::assume_layout (or wraps
+    // it anew each frame).
     VkImageLayout final_layout = VK_IMAGE_LAYOUT_GENERAL;
     VkPipelineStageFlags2 final_stages = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
     VkAccessFlags2 final_access = VK_ACCESS_2_MEMORY_READ_BIT;
@@ -131,8 +133,10 @@ struct VolumetricsFrame {
     CameraMatrices previous_camera;  // last frame's; ignored when camera_cut
     bool camera_cut = false;         // no history is used (a cut, a teleport, the first frame)
     FrameClock clock;
-    // The colour's pre-exposure (radiance x exposure = the value stored), this frame's and
-    // the last's: Brume's intermediates are kept pre-exposed so half floats hold them.
+    // The scale Brume keeps its intermediates in (radiance x exposure), this frame's and
+    // the last's: the engine's exposure, so that half floats hold a sun's forward
+    // in-scatter and a faint haze alike. The colour itself holds radiance (cd/m^2) in and
+    // out: Brume adds absolute radiance to it (a pre-exposed colour is not yet supported).
     float exposure = 1.0f, previous_exposure = 1.0f;
 
     SunDesc sun;

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "atmosphere/atmosphere_model.h"
+#include "atmosphere/atmosphere_params.h"
 
 namespace brume::atmosphere {
 

@@ -1,5 +1,4 @@
-// The atmosphere on the CPU: filling the GPU parameter block from the scene's description,
-// and a double-precision model of the same physics that the float LUT code
+// The atmosphere on the CPU: a double-precision model of the same physics that the float LUT code
 // (shaders/shared/atmosphere.h, atmosphere_lut_body.h) is tested against. The model shares
 // no code with the shaders: its own geometry, its own quadratures (composite Simpson split
 // at the ozone tent's kinks, many steps), no LUT except where stated, so an error in the
@@ -13,16 +12,11 @@
 
 #include <glm/glm.hpp>
 
+#include "atmosphere/atmosphere_params.h"
 #include "brume/scene.h"
 #include "shared/atmosphere.h"
 
 namespace brume::atmosphere {
-
-// The GPU parameter block: the description's coefficients, H = sqrt(R_t^2 - R^2) (in
-// double, then rounded), the light disks' angular radii in radians, the default LUT sizes
-// of atmosphere.h and mu_s_min = cos(102 deg).
-shd::AtmosphereParams make_atmosphere_params(const AtmosphereDesc& atmosphere, const SunDesc& sun,
-                                             const MoonDesc& moon = MoonDesc{});
 
 // Rayleigh and Mie parts of a single-scattering integral (phase not applied).
 struct RayleighMie {

@@ -261,7 +261,10 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     s.graph->bind_import(s.cascades, frame.cascades.image ? *frame.cascades.image : s.no_cascades);
     s.graph->execute(rec);
 
-    for (gpu::Image* image : {frame.depth, frame.color, frame.output, frame.cascades.image})
+    // The engine's images, and the AOVs it may read, are handed back as the frame asks.
+    gpu::Image* in_scatter = shape.froxels && shape.brute_force_steps == 0 ? &s.froxels->aov_in_scatter() : nullptr;
+    gpu::Image* transmittance = in_scatter ? &s.froxels->aov_transmittance() : nullptr;
+    for (gpu::Image* image : {frame.depth, frame.color, frame.output, frame.cascades.image, in_scatter, transmittance})
         if (image) rec.release_to_host(*image, frame.final_layout, frame.final_stages, frame.final_access);
     s.last_frame_number = frame.clock.frame_number;
 }

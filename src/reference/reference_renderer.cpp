@@ -8,7 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "brume/error.h"
-#include "host/host_reference.h"
+#include "demo/host_reference.h"
 #include "reference/media.h"
 #include "shared/phase.h"
 

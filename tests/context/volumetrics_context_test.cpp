@@ -13,7 +13,7 @@
 #include "brume/volumetrics.h"
 #include "context/volumetrics_state.h"
 #include "core/view.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "io/image_io.h"
 #include "scene/scene_file.h"

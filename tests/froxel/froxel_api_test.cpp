@@ -2,12 +2,14 @@
 // the field when invalid, the previous list kept; and the limit on their number.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "brume/error.h"
 #include "brume/host_scene.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
+#include "scene/scene_file.h"
 #include "support/gpu_fixture.h"
 #include "support/test_files.h"
 
@@ -75,6 +77,42 @@ TEST_F(FroxelApi, InvalidFogVolumesAreRefusedByIndexAndField) {
     HostScene no_fog(ctx(), plain, 32, 18);
     EXPECT_NE(test::error_message_of([&] { no_fog.set_fog_volumes(ok); }).find("no froxel volume"),
               std::string::npos);
+}
+
+// A fog volume handed to the host is held to the scene file's rules: what a file refuses,
+// set_fog_volumes refuses too, naming the same key.
+TEST_F(FroxelApi, FogVolumesAreRefusedAsTheSceneFileRefusesThem) {
+    Scene s;
+    s.source = "<api>";
+    s.geometry.terrain.enabled = false;
+    s.media.height_fog.enabled = true;
+    s.media.height_fog.density_per_m = 0.01f;
+    s.output = {32, 18, 1};
+    HostScene host(ctx(), s, 32, 18);
+    const std::string box = R"({"brume_scene": 1, "media": {"volumes": [{"shape": "box", "center": [0, 1, -5],
+        "half_extents": [1, 1, 1], "scattering": [0.1, 0.1, 0.1], )";
+    struct Case {
+        const char* file;  // the rest of the volume's keys
+        const char* file_says;
+        void (*spoil)(MediumVolume&);
+        const char* api_says;
+    };
+    const Case cases[] = {
+        {R"("density": 1500})", "/media/volumes/0/density: must be a finite number <= 1000 (got 1500)",
+         [](MediumVolume& v) { v.density = 1500.0f; }, "fog volume 0: density: 1500 is outside [0, 1000]"},
+        {R"("emission": [10, 10, 10]})", "/media/volumes/0/emission/0: must be 0 where absorption is 0",
+         [](MediumVolume& v) { v.emission = glm::vec3(10.0f); },
+         "fog volume 0: emission[0]: must be 0 where absorption is 0"},
+    };
+    for (const Case& c : cases) {
+        const std::string file = test::error_message_of(
+            [&] { (void)scene::parse_scene(box + c.file + "]}}", "scene.json", ""); });
+        EXPECT_NE(file.find(c.file_says), std::string::npos) << file;
+        std::vector<MediumVolume> list = {good_box()};
+        c.spoil(list[0]);
+        const std::string api = test::error_message_of([&] { host.set_fog_volumes(list); });
+        EXPECT_NE(api.find(c.api_says), std::string::npos) << api;
+    }
 }
 
 }  // namespace

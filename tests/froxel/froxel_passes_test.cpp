@@ -8,7 +8,7 @@
 #include "brume/host_scene.h"
 #include "froxel/froxel_cpu.h"
 #include "context/volumetrics_state.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "support/gpu_fixture.h"
 

@@ -9,7 +9,7 @@
 #include "brume/host_scene.h"
 #include "compare/image_compare.h"
 #include "froxel/froxel_cpu.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "reference/reference_renderer.h"
 #include "support/gpu_fixture.h"

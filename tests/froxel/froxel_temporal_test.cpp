@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "brume/host_scene.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "compare/image_compare.h"
 #include "io/gpu_readback.h"
 #include "reference/reference_renderer.h"

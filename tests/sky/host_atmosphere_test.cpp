@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "brume/host_scene.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "scene/scene_file.h"
 #include "sky/atmosphere_cpu.h"

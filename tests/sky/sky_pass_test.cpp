@@ -7,7 +7,7 @@
 
 #include "brume/host_scene.h"
 #include "context/volumetrics_state.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "scene/scene_file.h"
 #include "sky/atmosphere_cpu.h"

@@ -1,4 +1,4 @@
-#include "host/host_reference.h"
+#include "demo/host_reference.h"
 
 #include <tbb/parallel_for.h>
 

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
-#include "host/host_passes.h"
+#include "demo/host_passes.h"
 #include "context/volumetrics_state.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "io/image_io.h"
 
 namespace brume {

@@ -8,7 +8,7 @@
 #include "brume/error.h"
 #include "brume/host_scene.h"
 #include "gpu/context_state.h"
-#include "host/host_reference.h"
+#include "demo/host_reference.h"
 #include "io/gpu_readback.h"
 #include "support/gpu_fixture.h"
 

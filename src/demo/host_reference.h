@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "shared/host_scene.h"
 
 namespace brume::shd {

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "gpu/recorder.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 
 namespace brume {
 

@@ -6,7 +6,7 @@
 
 #include "brume/error.h"
 #include "core/lights.h"
-#include "host/host_state.h"
+#include "demo/host_state.h"
 #include "scene/camera_path.h"
 
 namespace brume {

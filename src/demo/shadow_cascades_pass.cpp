@@ -1,4 +1,4 @@
-#include "host/host_passes.h"
+#include "demo/host_passes.h"
 
 namespace brume {
 
