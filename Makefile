@@ -11,7 +11,7 @@ PACKAGES := cmake ninja-build g++ pkg-config \
             libvulkan-dev glslc spirv-tools mesa-vulkan-drivers vulkan-validationlayers \
             libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev \
             libopenexr-dev libpng-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev \
-            python3 python3-jsonschema
+            python3 python3-jsonschema clang-format
 
 # A writable runtime dir keeps the Vulkan loader quiet; a persistent shader cache
 # saves lavapipe's LLVM compile of every pipeline on the second run.
@@ -60,7 +60,8 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-format:
+# Every C++ file in the repository's style (.clang-format); the test suite checks it.
+format: deps
 	find include src tools tests bench examples -name '*.h' -o -name '*.cpp' | xargs clang-format -i
 
 clean:

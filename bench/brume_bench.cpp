@@ -82,7 +82,8 @@ void BM_RecordVolumetrics(benchmark::State& state) {
     if (set == 1) scene.atmosphere.enabled = false;
     if (set == 3)
         for (int i = 0; i < 1024; ++i) {
-            brume::MediumVolume v = scene.media.volumes.empty() ? brume::MediumVolume{} : scene.media.volumes[0];
+            brume::MediumVolume v =
+                scene.media.volumes.empty() ? brume::MediumVolume{} : scene.media.volumes[0];
             v.shape = brume::VolumeShape::sphere;
             v.radius_m = 2.0f;
             v.center = glm::vec3(float(i % 32) * 6.0f - 96.0f, 3.0f, float(i / 32) * 6.0f - 96.0f);
@@ -189,9 +190,10 @@ void run_reference_benchmarks(std::uint32_t w, std::uint32_t h) {
             const double rel = mean > 0.0 ? err / mean : 0.0;
             if (rel < 0.01 || spp >= 256) {
                 const double rate = double(r.paths) / 3.0 / r.seconds / cores;
-                std::cout << fmt::format("{:<20} {:<9} {:>6} {:>10.2f} {:>14.0f} {:>11.2f}%\n", c.name,
-                                         c.mode == brume::reference::Mode::single ? "single" : "multiple",
-                                         spp, r.seconds, rate, 100.0 * rel);
+                std::cout << fmt::format(
+                    "{:<20} {:<9} {:>6} {:>10.2f} {:>14.0f} {:>11.2f}%\n", c.name,
+                    c.mode == brume::reference::Mode::single ? "single" : "multiple", spp,
+                    r.seconds, rate, 100.0 * rel);
                 break;
             }
         }
@@ -233,7 +235,8 @@ void run_sky_benchmarks(std::uint32_t w, std::uint32_t h, std::uint32_t frames) 
     std::cout << fmt::format("\n== atmosphere sky pass {}x{} (noon, {} sky steps) ==\n", w, h,
                              brume::sky_march_steps(scene.quality));
     double marched_ms = 0.0;
-    for (auto scattering : {brume::HostScene::SkyScattering::marched, brume::HostScene::SkyScattering::tables}) {
+    for (auto scattering :
+         {brume::HostScene::SkyScattering::marched, brume::HostScene::SkyScattering::tables}) {
         host.set_sky_scattering(scattering);
         std::vector<std::vector<brume::gpu::PassTime>> times;
         for (std::uint32_t i = 0; i <= frames; ++i) {
@@ -245,12 +248,12 @@ void run_sky_benchmarks(std::uint32_t w, std::uint32_t h, std::uint32_t frames) 
             if (stats.name != "atmosphere sky") continue;
             const bool marched = scattering == brume::HostScene::SkyScattering::marched;
             if (marched) marched_ms = stats.median_ms;
-            std::cout << fmt::format("  {:<28} {:>10.2f} ms{}\n",
-                                     marched ? "sky pass, marched" : "sky pass, from the 3D tables",
-                                     stats.median_ms,
-                                     marched ? std::string()
-                                             : fmt::format("  (marched / tables {:.2f}x)",
-                                                           marched_ms / stats.median_ms));
+            std::cout << fmt::format(
+                "  {:<28} {:>10.2f} ms{}\n",
+                marched ? "sky pass, marched" : "sky pass, from the 3D tables", stats.median_ms,
+                marched
+                    ? std::string()
+                    : fmt::format("  (marched / tables {:.2f}x)", marched_ms / stats.median_ms));
         }
     }
     std::cout << brume::format_memory_table(ctx.memory_report());  // the host's and the tables'
@@ -314,8 +317,9 @@ brume::Scene fog_bench_scene(std::uint32_t volumes, brume::Quality quality) {
 }
 
 // Medians of the froxel passes over `frames` frames after a warm-up frame.
-std::vector<brume::gpu::PassStats> froxel_pass_times(const brume::Scene& scene, std::uint32_t w, std::uint32_t h,
-                                                     std::uint32_t frames, std::uint32_t brute_force_steps,
+std::vector<brume::gpu::PassStats> froxel_pass_times(const brume::Scene& scene, std::uint32_t w,
+                                                     std::uint32_t h, std::uint32_t frames,
+                                                     std::uint32_t brute_force_steps,
                                                      brume::io::ImageRGBA32F* image = nullptr) {
     auto& ctx = context();
     brume::HostScene host(ctx, scene, w, h);
@@ -342,8 +346,8 @@ double total_ms(const std::vector<brume::gpu::PassStats>& stats) {
     return t;
 }
 
-void run_froxel_benchmarks(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sizes, std::uint32_t frames,
-                           bool reference) {
+void run_froxel_benchmarks(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& sizes,
+                           std::uint32_t frames, bool reference) {
     const char* names[] = {"low", "medium", "high", "ultra"};
     for (const auto& [w, h] : sizes)
         for (int q = 0; q < 4; ++q) {
@@ -351,28 +355,37 @@ void run_froxel_benchmarks(const std::vector<std::pair<std::uint32_t, std::uint3
             const auto settings = brume::froxel::froxel_settings(quality);
             const std::uint32_t gx = (w + settings.tile_px - 1) / settings.tile_px;
             const std::uint32_t gy = (h + settings.tile_px - 1) / settings.tile_px;
-            std::cout << fmt::format("\n== froxel fog {}x{}, quality {} ({}x{}x{} froxels, 16 volumes, 2 lamps) ==\n",
-                                     w, h, names[q], gx, gy, settings.slices);
-            std::cout << brume::gpu::format_timing_table(froxel_pass_times(fog_bench_scene(16, quality), w, h, frames, 0));
+            std::cout << fmt::format(
+                "\n== froxel fog {}x{}, quality {} ({}x{}x{} froxels, 16 volumes, 2 lamps) ==\n", w,
+                h, names[q], gx, gy, settings.slices);
+            std::cout << brume::gpu::format_timing_table(
+                froxel_pass_times(fog_bench_scene(16, quality), w, h, frames, 0));
         }
     const auto [w, h] = sizes.front();
-    std::cout << fmt::format("\n== froxel fog {}x{} high: scaling with injected volumes (culled to bins of froxel columns) ==\n", w, h);
+    std::cout << fmt::format(
+        "\n== froxel fog {}x{} high: scaling with injected volumes (culled to bins of froxel "
+        "columns) ==\n",
+        w, h);
     for (std::uint32_t n : {1u, 100u, 1000u}) {
-        const auto stats = froxel_pass_times(fog_bench_scene(n, brume::Quality::high), w, h, frames, 0);
+        const auto stats =
+            froxel_pass_times(fog_bench_scene(n, brume::Quality::high), w, h, frames, 0);
         double populate = 0.0;
         for (const auto& st : stats)
             if (st.name == "froxel populate") populate = st.median_ms;
-        std::cout << fmt::format("  {:>5} volumes: populate {:>9.2f} ms, all froxel passes {:>9.2f} ms\n", n, populate,
-                                 total_ms(stats));
+        std::cout << fmt::format(
+            "  {:>5} volumes: populate {:>9.2f} ms, all froxel passes {:>9.2f} ms\n", n, populate,
+            total_ms(stats));
     }
     // The froxels against the brute-force per-pixel march of the same media, same run.
     const brume::Scene scene = fog_bench_scene(16, brume::Quality::high);
     brume::io::ImageRGBA32F froxel_image, brute_image;
     const double froxel_ms = total_ms(froxel_pass_times(scene, w, h, frames, 0, &froxel_image));
     const double brute_ms = total_ms(froxel_pass_times(scene, w, h, frames, 256, &brute_image));
-    std::cout << fmt::format("\n== froxel fog {}x{} high against a 256-step per-pixel march ==\n", w, h);
-    std::cout << fmt::format("  froxel passes {:.2f} ms, brute-force march {:.2f} ms: {:.1f}x faster\n", froxel_ms,
-                             brute_ms, brute_ms / froxel_ms);
+    std::cout << fmt::format("\n== froxel fog {}x{} high against a 256-step per-pixel march ==\n",
+                             w, h);
+    std::cout << fmt::format(
+        "  froxel passes {:.2f} ms, brute-force march {:.2f} ms: {:.1f}x faster\n", froxel_ms,
+        brute_ms, brute_ms / froxel_ms);
     if (reference) {
         brume::reference::Options o;
         o.spp = 16;
@@ -383,10 +396,11 @@ void run_froxel_benchmarks(const std::vector<std::pair<std::uint32_t, std::uint3
             brume::compare::CompareOptions co;
             co.reference_stderr = &ref.standard_error;
             const auto c = brume::compare::compare_images(*img, ref.radiance, co);
-            std::cout << fmt::format("  {} against the reference ({} spp): PSNR {:.1f} dB, mean relative error "
-                                     "{:.2f}%, p99 {:.2f}\n",
-                                     img == &froxel_image ? "froxels    " : "brute force", o.spp, c.psnr_db,
-                                     100.0 * c.mean_rel_error, c.p99_rel_error);
+            std::cout << fmt::format(
+                "  {} against the reference ({} spp): PSNR {:.1f} dB, mean relative error "
+                "{:.2f}%, p99 {:.2f}\n",
+                img == &froxel_image ? "froxels    " : "brute force", o.spp, c.psnr_db,
+                100.0 * c.mean_rel_error, c.p99_rel_error);
         }
     }
 }
@@ -409,11 +423,16 @@ int main(int argc, char** argv) {
     bool reference = true;
     std::vector<char*> rest = {argv[0]};
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
-        else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc) sizes = argv[++i];
-        else if (!std::strcmp(argv[i], "--quality") && i + 1 < argc) quality = argv[++i];
-        else if (!std::strcmp(argv[i], "--no-reference")) reference = false;
-        else rest.push_back(argv[i]);
+        if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+            frames = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc)
+            sizes = argv[++i];
+        else if (!std::strcmp(argv[i], "--quality") && i + 1 < argc)
+            quality = argv[++i];
+        else if (!std::strcmp(argv[i], "--no-reference"))
+            reference = false;
+        else
+            rest.push_back(argv[i]);
     }
     try {
         auto& ctx = context();

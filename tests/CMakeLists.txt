@@ -52,3 +52,13 @@ file(GLOB shipped_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json
 add_test(NAME scene.schema_validates_shipped_scenes
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/validate_schema.py
                  ${PROJECT_SOURCE_DIR}/docs/scene.schema.json ${shipped_scenes})
+
+# Every C++ file is in the repository's style (`make format` applies it).
+find_program(CLANG_FORMAT clang-format REQUIRED)
+file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/include/*.h ${PROJECT_SOURCE_DIR}/src/*.h ${PROJECT_SOURCE_DIR}/src/*.cpp
+     ${PROJECT_SOURCE_DIR}/tools/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/tests/*.cpp
+     ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/examples/*.h ${PROJECT_SOURCE_DIR}/examples/*.cpp)
+add_test(NAME format.sources_are_formatted
+         COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})
+set_tests_properties(format.sources_are_formatted PROPERTIES LABELS cpu)

@@ -88,8 +88,9 @@ std::uint32_t find_memory(VkPhysicalDevice gpu, std::uint32_t bits, VkMemoryProp
 struct EngineImage {
     VkImage image = VK_NULL_HANDLE;
     VkDeviceMemory memory = VK_NULL_HANDLE;
-    VkImageView view = VK_NULL_HANDLE;     // every layer: what Brume reads
-    std::vector<VkImageView> layer_views;  // one 2D view per layer: what the shadow pass renders into
+    VkImageView view = VK_NULL_HANDLE;  // every layer: what Brume reads
+    std::vector<VkImageView>
+        layer_views;  // one 2D view per layer: what the shadow pass renders into
 };
 
 EngineImage create_image(VkPhysicalDevice gpu, VkDevice device, VkFormat format, std::uint32_t w,
@@ -109,7 +110,8 @@ EngineImage create_image(VkPhysicalDevice gpu, VkDevice device, VkFormat format,
     vkGetImageMemoryRequirements(device, img.image, &req);
     VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.allocationSize = req.size;
-    alloc.memoryTypeIndex = find_memory(gpu, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    alloc.memoryTypeIndex =
+        find_memory(gpu, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     check_vk(vkAllocateMemory(device, &alloc, nullptr, &img.memory), "vkAllocateMemory");
     check_vk(vkBindImageMemory(device, img.image, img.memory, 0), "vkBindImageMemory");
     const VkImageAspectFlags aspect =
@@ -156,8 +158,9 @@ HostBuffer create_host_buffer(VkPhysicalDevice gpu, VkDevice device, VkDeviceSiz
     vkGetBufferMemoryRequirements(device, b.buffer, &req);
     VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.allocationSize = req.size;
-    alloc.memoryTypeIndex = find_memory(
-        gpu, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    alloc.memoryTypeIndex =
+        find_memory(gpu, req.memoryTypeBits,
+                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
     check_vk(vkAllocateMemory(device, &alloc, nullptr, &b.memory), "vkAllocateMemory");
     check_vk(vkBindBufferMemory(device, b.buffer, b.memory, 0), "vkBindBufferMemory");
     check_vk(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
@@ -169,9 +172,10 @@ void destroy_buffer(VkDevice device, HostBuffer& b) {
     vkFreeMemory(device, b.memory, nullptr);
 }
 
-void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, std::uint32_t layers,
-                   VkImageLayout old_layout, VkImageLayout new_layout, VkPipelineStageFlags2 src_stages,
-                   VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stages, VkAccessFlags2 dst_access) {
+void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                   std::uint32_t layers, VkImageLayout old_layout, VkImageLayout new_layout,
+                   VkPipelineStageFlags2 src_stages, VkAccessFlags2 src_access,
+                   VkPipelineStageFlags2 dst_stages, VkAccessFlags2 dst_access) {
     VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
     b.srcStageMask = src_stages;
     b.srcAccessMask = src_access;
@@ -189,8 +193,8 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
 }
 
 // A whole k_width x k_height image (one aspect) into `buffer` at `offset`, tightly packed.
-void copy_to_buffer(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout layout,
-                    VkBuffer buffer, VkDeviceSize offset) {
+void copy_to_buffer(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                    VkImageLayout layout, VkBuffer buffer, VkDeviceSize offset) {
     VkBufferImageCopy region{};
     region.bufferOffset = offset;
     region.imageSubresource = {aspect, 0, 0, 1};
@@ -202,7 +206,8 @@ void copy_to_buffer(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspec
 // images (in final_layout, visible to final_stages / final_access). The engine copies them
 // in its own command buffer, then tells Brume what it did (assume_layout), so that Brume's
 // next frame waits on the copy.
-void copy_brume_image(VkCommandBuffer cmd, brume::gpu::Image& image, VkBuffer buffer, VkDeviceSize offset) {
+void copy_brume_image(VkCommandBuffer cmd, brume::gpu::Image& image, VkBuffer buffer,
+                      VkDeviceSize offset) {
     copy_to_buffer(cmd, image.handle(), image.aspect(), VK_IMAGE_LAYOUT_GENERAL, buffer, offset);
     image.assume_layout(VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COPY_BIT, 0);
 }
@@ -218,7 +223,8 @@ struct Camera {
 // Forward-Z perspective in Vulkan clip space: depth 0 at the near plane, 1 at the far plane,
 // clip.w = -view_z, and y down (row 1 negated), which Brume checks.
 glm::mat4 forward_z_projection() {
-    glm::mat4 p = glm::perspectiveRH_ZO(k_fov_y, float(k_width) / float(k_height), k_near_m, k_far_m);
+    glm::mat4 p =
+        glm::perspectiveRH_ZO(k_fov_y, float(k_width) / float(k_height), k_near_m, k_far_m);
     p[1][1] = -p[1][1];
     return p;
 }
@@ -258,8 +264,8 @@ CascadeSet fit_cascades(const Camera& camera, glm::vec3 towards_sun) {
         std::array<glm::vec3, 8> corners;
         for (int c = 0; c < 8; ++c) {
             const float d = (c & 4) ? end : start;
-            const glm::vec4 v((c & 1 ? 1.0f : -1.0f) * d * tan_x, (c & 2 ? 1.0f : -1.0f) * d * tan_y, -d,
-                              1.0f);
+            const glm::vec4 v((c & 1 ? 1.0f : -1.0f) * d * tan_x,
+                              (c & 2 ? 1.0f : -1.0f) * d * tan_y, -d, 1.0f);
             corners[c] = glm::vec3(camera_to_world * v);
         }
         glm::vec3 centre(0.0f);
@@ -297,7 +303,8 @@ float half_to_float(std::uint16_t h) {
 // One frame's pictures: the engine's colour before and after Brume, its depth, and
 // Brume's two AOVs. Offsets into the readback buffer, in that order.
 constexpr VkDeviceSize k_rgba16_bytes = VkDeviceSize(k_width) * k_height * 8;
-constexpr VkDeviceSize k_before_at = 0, k_after_at = k_rgba16_bytes, k_depth_at = 2 * k_rgba16_bytes;
+constexpr VkDeviceSize k_before_at = 0, k_after_at = k_rgba16_bytes,
+                       k_depth_at = 2 * k_rgba16_bytes;
 constexpr VkDeviceSize k_in_scatter_at = k_depth_at + VkDeviceSize(k_width) * k_height * 4;
 constexpr VkDeviceSize k_transmittance_at = k_in_scatter_at + k_rgba16_bytes;
 constexpr VkDeviceSize k_readback_bytes = k_transmittance_at + k_rgba16_bytes;
@@ -335,9 +342,11 @@ bool finite(glm::vec3 v) {
 // The engine's own reconstruction of what a pixel sees from its forward-Z depth: the
 // distance to the surface along the pixel's centre ray (double: forward-Z's 1 - d
 // cancels half of float's digits at 100 m) and the ray's world direction.
-double surface_distance_m(const glm::mat4& projection, std::uint32_t x, std::uint32_t y, float device_depth) {
+double surface_distance_m(const glm::mat4& projection, std::uint32_t x, std::uint32_t y,
+                          float device_depth) {
     // clip.z = P22 view_z + P32 and clip.w = -view_z: view depth = P32 / (d + P22).
-    const double view_depth = double(projection[3][2]) / (double(device_depth) + double(projection[2][2]));
+    const double view_depth =
+        double(projection[3][2]) / (double(device_depth) + double(projection[2][2]));
     const double ndc_x = (x + 0.5) / k_width * 2.0 - 1.0, ndc_y = (y + 0.5) / k_height * 2.0 - 1.0;
     const double tx = ndc_x / projection[0][0], ty = ndc_y / projection[1][1];
     return view_depth * std::sqrt(1.0 + tx * tx + ty * ty);
@@ -345,7 +354,8 @@ double surface_distance_m(const glm::mat4& projection, std::uint32_t x, std::uin
 
 glm::vec3 pixel_direction(const Camera& camera, std::uint32_t x, std::uint32_t y) {
     const glm::mat4 clip_to_world = glm::inverse(camera.projection * camera.view);
-    const float ndc_x = (x + 0.5f) / k_width * 2.0f - 1.0f, ndc_y = (y + 0.5f) / k_height * 2.0f - 1.0f;
+    const float ndc_x = (x + 0.5f) / k_width * 2.0f - 1.0f,
+                ndc_y = (y + 0.5f) / k_height * 2.0f - 1.0f;
     const glm::vec4 p = clip_to_world * glm::vec4(ndc_x, ndc_y, 0.5f, 1.0f);
     return glm::normalize(glm::vec3(p) / p.w - camera.position);
 }
@@ -361,14 +371,16 @@ int check_finite(const Pictures& p, std::uint32_t frame) {
     for (std::size_t i = 0; i < p.after.size(); ++i)
         bad += !finite(p.after[i]) + !finite(p.in_scatter[i]) + !finite(p.transmittance[i]);
     if (bad)
-        std::fprintf(stderr, "embed: frame %u: %zu non-finite values in the colour or AOVs\n", frame, bad);
+        std::fprintf(stderr, "embed: frame %u: %zu non-finite values in the colour or AOVs\n",
+                     frame, bad);
     return bad ? 1 : 0;
 }
 
 // The last showcase frame (with history): the sky, fog and air Brume added, against the
 // same frame before Brume.
 int check_showcase(const Pictures& p, const Camera& camera, float pre_exposure) {
-    std::size_t sky = 0, sky_unchanged = 0, upper = 0, upper_not_blue = 0, surface = 0, surface_clear = 0;
+    std::size_t sky = 0, sky_unchanged = 0, upper = 0, upper_not_blue = 0, surface = 0,
+                surface_clear = 0;
     float min_blue_over_red = INFINITY, max_surface_t = 0.0f, max_composite_error = 0.0f;
     for (std::uint32_t y = 0; y < k_height; ++y)
         for (std::uint32_t x = 0; x < k_width; ++x) {
@@ -397,7 +409,8 @@ int check_showcase(const Pictures& p, const Camera& camera, float pre_exposure) 
             ++surface;
             const glm::vec3 t(p.transmittance[i]), l(p.in_scatter[i]);
             max_surface_t = std::max({max_surface_t, t.r, t.g, t.b});
-            if (!(std::max({t.r, t.g, t.b}) < 0.999f) || !(std::min({l.r, l.g, l.b}) > 0.0f)) ++surface_clear;
+            if (!(std::max({t.r, t.g, t.b}) < 0.999f) || !(std::min({l.r, l.g, l.b}) > 0.0f))
+                ++surface_clear;
             // The composite is the engine's colour seen through the AOVs, before x T +
             // exposure x L (L in cd/m^2). `after` is rounded to a half float once (by up to
             // 2^-11 = 4.9e-4 of it), and the AOVs' T and L differ from the shader's by their
@@ -405,14 +418,17 @@ int check_showcase(const Pictures& p, const Camera& camera, float pre_exposure) 
             // 2e-3 (measured: 8.3e-4).
             const glm::vec3 expected = before * t + l * pre_exposure;
             for (int c = 0; c < 3; ++c)
-                max_composite_error = std::max(
-                    max_composite_error, std::abs(after[c] - expected[c]) / std::max(expected[c], 1e-6f));
+                max_composite_error =
+                    std::max(max_composite_error,
+                             std::abs(after[c] - expected[c]) / std::max(expected[c], 1e-6f));
         }
     std::printf(
-        "embed: showcase: %zu sky pixels, %zu not drawn; %zu above 5 degrees, %zu not blue (min b/r %.3f)\n",
+        "embed: showcase: %zu sky pixels, %zu not drawn; %zu above 5 degrees, %zu not blue (min "
+        "b/r %.3f)\n",
         sky, sky_unchanged, upper, upper_not_blue, min_blue_over_red);
-    std::printf("embed: showcase: %zu surface pixels, %zu without fog (max T %.4f); composite error %.2e\n",
-                surface, surface_clear, max_surface_t, max_composite_error);
+    std::printf(
+        "embed: showcase: %zu surface pixels, %zu without fog (max T %.4f); composite error %.2e\n",
+        surface, surface_clear, max_surface_t, max_composite_error);
     int failures = 0;
     // The camera looks slightly up: at least a fifth of the picture is sky above 5 degrees
     // and a third is ground and boxes (else the checks above would test little).
@@ -429,7 +445,8 @@ int check_showcase(const Pictures& p, const Camera& camera, float pre_exposure) 
         ++failures;
     }
     if (!(max_composite_error <= 2e-3f)) {
-        std::fprintf(stderr, "embed: showcase: the colour is not before x T + exposure x L of the AOVs\n");
+        std::fprintf(stderr,
+                     "embed: showcase: the colour is not before x T + exposure x L of the AOVs\n");
         ++failures;
     }
     return failures;
@@ -464,22 +481,27 @@ int check_closed_form(const Pictures& p, const Camera& camera, const brume::Fram
             for (int c = 0; c < 3; ++c) {
                 const double t = p.transmittance[i][c], l = p.in_scatter[i][c];
                 // The optical depth's relative error, and (for the report) T's absolute one.
-                const double tau_error = t > 0.0 ? std::abs(-std::log(t) / (sigma_t * s) - 1.0) : INFINITY;
+                const double tau_error =
+                    t > 0.0 ? std::abs(-std::log(t) / (sigma_t * s) - 1.0) : INFINITY;
                 (interior ? interior_tau_error : edge_tau_error) =
                     std::max(interior ? interior_tau_error : edge_tau_error, tau_error);
                 max_t_error = std::max(max_t_error, std::abs(t - std::exp(-sigma_t * s)));
-                max_l_error = std::max(max_l_error, std::abs(l - saturated[c] * (1.0 - t)) / saturated[c]);
+                max_l_error =
+                    std::max(max_l_error, std::abs(l - saturated[c] * (1.0 - t)) / saturated[c]);
                 const double composite = p.before[i][c] * t + l * pre_exposure;
-                max_composite_error = std::max(
-                    max_composite_error, std::abs(p.after[i][c] - composite) / std::max(composite, 1e-6));
+                max_composite_error =
+                    std::max(max_composite_error,
+                             std::abs(p.after[i][c] - composite) / std::max(composite, 1e-6));
             }
         }
     std::printf(
-        "embed: closed form: %zu surface pixels at %.1f .. %.1f m; optical depth error %.2f%% inside, "
-        "%.2f%% near the edges (|T - exp(-sigma_t s)| <= %.4f); in-scatter error %.2e; composite error "
+        "embed: closed form: %zu surface pixels at %.1f .. %.1f m; optical depth error %.2f%% "
+        "inside, "
+        "%.2f%% near the edges (|T - exp(-sigma_t s)| <= %.4f); in-scatter error %.2e; composite "
+        "error "
         "%.2e\n",
-        surface, near_m, far_m, 100.0 * interior_tau_error, 100.0 * edge_tau_error, max_t_error, max_l_error,
-        max_composite_error);
+        surface, near_m, far_m, 100.0 * interior_tau_error, 100.0 * edge_tau_error, max_t_error,
+        max_l_error, max_composite_error);
     int failures = 0;
     if (surface < k_width * k_height / 3) {
         std::fprintf(stderr, "embed: closed form: too few surface pixels\n");
@@ -503,7 +525,8 @@ int check_closed_form(const Pictures& p, const Camera& camera, const brume::Fram
     // (4 px) inward of the pixel's, stretched up to 3.2% less (the corners: 1 / cos 1.54
     // against 1.49): 6% with the rest (measured: 3.4%, at the left and right edges).
     if (!(interior_tau_error <= 0.02) || !(edge_tau_error <= 0.06)) {
-        std::fprintf(stderr, "embed: closed form: the transmittance is not exp(-sigma_t distance)\n");
+        std::fprintf(stderr,
+                     "embed: closed form: the transmittance is not exp(-sigma_t distance)\n");
         ++failures;
     }
     // In-scatter. L and T are integrated and interpolated alike, so L = saturated (1 - T)
@@ -513,12 +536,15 @@ int check_closed_form(const Pictures& p, const Camera& camera, const brume::Fram
     // sigma_s, sigma_t (the albedo) per froxel by 3 x 2^-11 of L: <= 2.4e-3 of saturated,
     // so 3e-3 (measured: 1.45e-3).
     if (!(max_l_error <= 3e-3)) {
-        std::fprintf(stderr, "embed: closed form: the in-scatter is not a (L_sky + L_ground) / 2 (1 - T)\n");
+        std::fprintf(
+            stderr, "embed: closed form: the in-scatter is not a (L_sky + L_ground) / 2 (1 - T)\n");
         ++failures;
     }
     // The composite, as in check_showcase (measured: 9.1e-4).
     if (!(max_composite_error <= 2e-3)) {
-        std::fprintf(stderr, "embed: closed form: the colour is not before x T + exposure x L of the AOVs\n");
+        std::fprintf(
+            stderr,
+            "embed: closed form: the colour is not before x T + exposure x L of the AOVs\n");
         ++failures;
     }
     return failures;
@@ -537,10 +563,10 @@ int main() {
     const char* debug_ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
     VkDebugUtilsMessengerCreateInfoEXT messenger_info{
         VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    messenger_info.messageSeverity =
-        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    messenger_info.messageType =
-        VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
+    messenger_info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                                     VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                                 VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
     messenger_info.pfnUserCallback = on_message;
     // Synchronization validation: the hazards between the engine's passes and Brume's are
     // exactly what an integration gets wrong.
@@ -565,7 +591,8 @@ int main() {
         messenger_info.pNext = nullptr;
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance, "vkCreateDebugUtilsMessengerEXT"));
-        check_vk(create(instance, &messenger_info, nullptr, &messenger), "vkCreateDebugUtilsMessengerEXT");
+        check_vk(create(instance, &messenger_info, nullptr, &messenger),
+                 "vkCreateDebugUtilsMessengerEXT");
     }
     std::uint32_t count = 1;
     VkPhysicalDevice gpu = VK_NULL_HANDLE;
@@ -614,13 +641,15 @@ int main() {
 
     // --- The engine's images, meshes, pipelines and command buffer ------------------------
     constexpr VkImageUsageFlags depth_usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT |
-                                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    EngineImage depth =
-        create_image(gpu, device, k_depth_format, k_width, k_height, 1, VK_IMAGE_VIEW_TYPE_2D, depth_usage);
+                                              VK_IMAGE_USAGE_SAMPLED_BIT |
+                                              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    EngineImage depth = create_image(gpu, device, k_depth_format, k_width, k_height, 1,
+                                     VK_IMAGE_VIEW_TYPE_2D, depth_usage);
     // Brume writes the composite with image stores: the colour target needs STORAGE.
-    EngineImage color = create_image(
-        gpu, device, k_color_format, k_width, k_height, 1, VK_IMAGE_VIEW_TYPE_2D,
-        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    EngineImage color =
+        create_image(gpu, device, k_color_format, k_width, k_height, 1, VK_IMAGE_VIEW_TYPE_2D,
+                     VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
+                         VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
     // Brume samples every cascade through one 2D array view.
     EngineImage cascades =
         create_image(gpu, device, k_depth_format, k_cascade_size, k_cascade_size, k_cascade_count,
@@ -635,11 +664,14 @@ int main() {
     engine::add_box(mesh, {30.0f, 10.0f}, {2.0f, 2.0f, 2.0f}, {0.8f, 0.8f, 0.7f});
     const VkDeviceSize vertex_bytes = mesh.vertices.size() * sizeof(engine::Vertex);
     const VkDeviceSize index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
-    HostBuffer vertices = create_host_buffer(gpu, device, vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-    HostBuffer indices = create_host_buffer(gpu, device, index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    HostBuffer vertices =
+        create_host_buffer(gpu, device, vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    HostBuffer indices =
+        create_host_buffer(gpu, device, index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     std::memcpy(vertices.mapped, mesh.vertices.data(), vertex_bytes);
     std::memcpy(indices.mapped, mesh.indices.data(), index_bytes);
-    HostBuffer readback = create_host_buffer(gpu, device, k_readback_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    HostBuffer readback =
+        create_host_buffer(gpu, device, k_readback_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
 
     VkPushConstantRange push_range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                    sizeof(engine::MeshPush)};
@@ -651,10 +683,10 @@ int main() {
              "vkCreatePipelineLayout");
     VkShaderModule vert = engine::create_shader(device, k_mesh_vert);
     VkShaderModule frag = engine::create_shader(device, k_mesh_frag);
-    VkPipeline camera_pipeline =
-        engine::create_mesh_pipeline(device, pipeline_layout, vert, frag, k_color_format, k_depth_format);
-    VkPipeline shadow_pipeline = engine::create_mesh_pipeline(device, pipeline_layout, vert, VK_NULL_HANDLE,
-                                                              VK_FORMAT_UNDEFINED, k_depth_format);
+    VkPipeline camera_pipeline = engine::create_mesh_pipeline(device, pipeline_layout, vert, frag,
+                                                              k_color_format, k_depth_format);
+    VkPipeline shadow_pipeline = engine::create_mesh_pipeline(
+        device, pipeline_layout, vert, VK_NULL_HANDLE, VK_FORMAT_UNDEFINED, k_depth_format);
 
     VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -684,20 +716,22 @@ int main() {
         desc.depth_format = k_depth_format;
         desc.color_format = k_color_format;
         desc.color_output = brume::ColorOutput::in_place;
-        std::unique_ptr<brume::VolumetricsContext> volumetrics = brume::VolumetricsContext::create(desc);
+        std::unique_ptr<brume::VolumetricsContext> volumetrics =
+            brume::VolumetricsContext::create(desc);
 
         // What Brume is told about each engine image: format, shape, what it may do with it.
         const brume::gpu::ImageDesc depth_desc{
             "engine depth", k_depth_format, brume::gpu::ImageKind::image2d, k_width, k_height, 1, 1,
             depth_usage};
-        const brume::gpu::ImageDesc color_desc{"engine colour",
-                                               k_color_format,
-                                               brume::gpu::ImageKind::image2d,
-                                               k_width,
-                                               k_height,
-                                               1,
-                                               1,
-                                               VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT};
+        const brume::gpu::ImageDesc color_desc{
+            "engine colour",
+            k_color_format,
+            brume::gpu::ImageKind::image2d,
+            k_width,
+            k_height,
+            1,
+            1,
+            VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT};
         const brume::gpu::ImageDesc cascade_desc{"engine cascades",
                                                  k_depth_format,
                                                  brume::gpu::ImageKind::image2d_array,
@@ -715,7 +749,8 @@ int main() {
 
             // This frame's light and media, as plain data (brume/scene.h).
             brume::SunDesc sun;
-            sun.direction = glm::normalize(glm::vec3(0.35f, 0.85f, 0.25f));  // noon-ish, 58 degrees up
+            sun.direction =
+                glm::normalize(glm::vec3(0.35f, 0.85f, 0.25f));  // noon-ish, 58 degrees up
             sun.illuminance_lux = 100000.0f;
             brume::FrameMedia media;
             media.sky_luminance = {3000.0f, 4000.0f, 6000.0f};
@@ -771,23 +806,24 @@ int main() {
             const VkPipelineStageFlags2 after_last_frame =
                 f == 0 ? VK_PIPELINE_STAGE_2_NONE : VK_PIPELINE_STAGE_2_COPY_BIT;
             constexpr VkPipelineStageFlags2 depth_tests =
-                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
             constexpr VkAccessFlags2 depth_rw = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
                                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
             image_barrier(cmd, cascades.image, VK_IMAGE_ASPECT_DEPTH_BIT, k_cascade_count,
                           VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                           after_last_frame, 0, depth_tests, depth_rw);
             image_barrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
-                          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, after_last_frame, 0, depth_tests,
-                          depth_rw);
+                          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, after_last_frame, 0,
+                          depth_tests, depth_rw);
             image_barrier(cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
                           VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, after_last_frame, 0,
                           VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
 
             const VkDeviceSize zero = 0;
-            auto draw_meshes = [&](VkPipeline pipeline, const engine::MeshPush& push, std::uint32_t w,
-                                   std::uint32_t h) {
+            auto draw_meshes = [&](VkPipeline pipeline, const engine::MeshPush& push,
+                                   std::uint32_t w, std::uint32_t h) {
                 vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
                 const VkViewport viewport{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
                 const VkRect2D scissor{{0, 0}, {w, h}};
@@ -796,8 +832,8 @@ int main() {
                 vkCmdBindVertexBuffers(cmd, 0, 1, &vertices.buffer, &zero);
                 vkCmdBindIndexBuffer(cmd, indices.buffer, 0, VK_INDEX_TYPE_UINT32);
                 vkCmdPushConstants(cmd, pipeline_layout,
-                                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push),
-                                   &push);
+                                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                                   sizeof(push), &push);
                 vkCmdDrawIndexed(cmd, static_cast<std::uint32_t>(mesh.indices.size()), 1, 0, 0, 0);
             };
             VkRenderingAttachmentInfo depth_attachment{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -841,28 +877,32 @@ int main() {
 
             // (The test's: the colour and depth as the engine made them, before Brume.)
             image_barrier(cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, 1,
-                          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                          VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                           VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
                           VK_ACCESS_2_TRANSFER_READ_BIT);
             image_barrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, 1,
-                          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                          depth_tests, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, depth_tests,
+                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-            copy_to_buffer(cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                           readback.buffer, k_before_at);
-            copy_to_buffer(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                           readback.buffer, k_depth_at);
+            copy_to_buffer(cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT,
+                           VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, k_before_at);
+            copy_to_buffer(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT,
+                           VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, k_depth_at);
 
             // 4. Brume. Each engine image is wrapped with the layout it is in now; Brume
             // orders its work after anything the engine did before (adopt assumes any
             // stage may have written it) and hands it back in final_layout, visible to
             // final_stages / final_access. Wrapping allocates nothing, so an engine whose
             // layouts vary from frame to frame wraps its images each frame, as here.
-            brume::gpu::Image brume_depth = brume::gpu::Image::adopt(
-                *brume_gpu, depth.image, depth.view, depth_desc, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
-            brume::gpu::Image brume_color = brume::gpu::Image::adopt(
-                *brume_gpu, color.image, color.view, color_desc, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+            brume::gpu::Image brume_depth =
+                brume::gpu::Image::adopt(*brume_gpu, depth.image, depth.view, depth_desc,
+                                         VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+            brume::gpu::Image brume_color =
+                brume::gpu::Image::adopt(*brume_gpu, color.image, color.view, color_desc,
+                                         VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
             brume::gpu::Image brume_cascades =
                 brume::gpu::Image::adopt(*brume_gpu, cascades.image, cascades.view, cascade_desc,
                                          VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL);
@@ -897,7 +937,8 @@ int main() {
             copy_to_buffer(cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_GENERAL,
                            readback.buffer, k_after_at);
             copy_brume_image(cmd, volumetrics->fog_in_scatter(), readback.buffer, k_in_scatter_at);
-            copy_brume_image(cmd, volumetrics->fog_transmittance(), readback.buffer, k_transmittance_at);
+            copy_brume_image(cmd, volumetrics->fog_transmittance(), readback.buffer,
+                             k_transmittance_at);
             VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
             to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
             to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
@@ -920,7 +961,8 @@ int main() {
 
             const Pictures pictures = read_pictures(readback);
             failures += check_finite(pictures, f);
-            if (f == k_showcase_frames - 1) failures += check_showcase(pictures, camera, pre_exposure);
+            if (f == k_showcase_frames - 1)
+                failures += check_showcase(pictures, camera, pre_exposure);
             if (closed_form) failures += check_closed_form(pictures, camera, media, pre_exposure);
         }
     } catch (const brume::Error& e) {
@@ -949,7 +991,8 @@ int main() {
         destroy(instance, messenger, nullptr);
     }
     vkDestroyInstance(instance, nullptr);
-    if (g_validation_messages) std::fprintf(stderr, "embed: %d validation messages\n", g_validation_messages);
+    if (g_validation_messages)
+        std::fprintf(stderr, "embed: %d validation messages\n", g_validation_messages);
     failures += g_validation_messages;
     std::printf("embed: %s\n", failures ? "FAILED" : "OK");
     return failures ? 1 : 0;

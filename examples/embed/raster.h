@@ -41,7 +41,8 @@ static_assert(sizeof(MeshPush) == 128);
 
 // The ground: a gentle heightfield, +/- 2 m over tens of metres.
 inline float ground_height(float x, float z) {
-    return 1.2f * std::sin(0.045f * x) * std::cos(0.06f * z) + 0.6f * std::sin(0.11f * x + 0.07f * z);
+    return 1.2f * std::sin(0.045f * x) * std::cos(0.06f * z) +
+           0.6f * std::sin(0.11f * x + 0.07f * z);
 }
 
 inline glm::vec3 ground_normal(float x, float z) {
@@ -63,14 +64,16 @@ inline void add_ground(Mesh& mesh, float half_size, std::uint32_t cells, glm::ve
         }
     for (std::uint32_t j = 0; j < cells; ++j)
         for (std::uint32_t i = 0; i < cells; ++i) {
-            const std::uint32_t a = base + j * (cells + 1) + i, b = a + 1, c = a + cells + 1, d = c + 1;
+            const std::uint32_t a = base + j * (cells + 1) + i, b = a + 1, c = a + cells + 1,
+                                d = c + 1;
             mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
         }
 }
 
 // An axis-aligned box standing on the ground (sunk half a metre so no gap shows).
 inline void add_box(Mesh& mesh, glm::vec2 center_xz, glm::vec3 half, glm::vec3 albedo) {
-    const glm::vec3 c(center_xz.x, ground_height(center_xz.x, center_xz.y) + half.y - 0.5f, center_xz.y);
+    const glm::vec3 c(center_xz.x, ground_height(center_xz.x, center_xz.y) + half.y - 0.5f,
+                      center_xz.y);
     for (int axis = 0; axis < 3; ++axis)
         for (float sign : {-1.0f, 1.0f}) {
             glm::vec3 n(0.0f);
@@ -78,9 +81,11 @@ inline void add_box(Mesh& mesh, glm::vec2 center_xz, glm::vec3 half, glm::vec3 a
             const glm::vec3 u = axis == 1 ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
             const glm::vec3 v = glm::cross(n, u);
             const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
-            for (glm::vec2 s : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(-1, 1), glm::vec2(1, 1)})
+            for (glm::vec2 s :
+                 {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(-1, 1), glm::vec2(1, 1)})
                 mesh.vertices.push_back({c + half * (n + s.x * u + s.y * v), n, albedo});
-            mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base + 2, base + 1, base + 3});
+            mesh.indices.insert(mesh.indices.end(),
+                                {base, base + 1, base + 2, base + 2, base + 1, base + 3});
         }
 }
 
@@ -104,8 +109,9 @@ inline VkShaderModule create_shader(VkDevice device, std::span<const std::uint32
 // camera pass; without (VK_NULL_HANDLE, VK_FORMAT_UNDEFINED), depth only: the shadow pass.
 // Viewport and scissor are dynamic; nothing is culled (the boxes' winding need not match the
 // y-flipped camera and the unflipped light projections).
-inline VkPipeline create_mesh_pipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule vert,
-                                       VkShaderModule frag, VkFormat color_format, VkFormat depth_format) {
+inline VkPipeline create_mesh_pipeline(VkDevice device, VkPipelineLayout layout,
+                                       VkShaderModule vert, VkShaderModule frag,
+                                       VkFormat color_format, VkFormat depth_format) {
     VkPipelineShaderStageCreateInfo stages[2]{};
     stages[0] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -131,10 +137,12 @@ inline VkPipeline create_mesh_pipeline(VkDevice device, VkPipelineLayout layout,
     VkPipelineInputAssemblyStateCreateInfo assembly{
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo viewport{
+        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    VkPipelineRasterizationStateCreateInfo raster{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.polygonMode = VK_POLYGON_MODE_FILL;
     raster.cullMode = VK_CULL_MODE_NONE;
     raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
@@ -143,7 +151,8 @@ inline VkPipeline create_mesh_pipeline(VkDevice device, VkPipelineLayout layout,
         VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     // Forward-Z: near 0, far 1, cleared to 1, nearer wins.
-    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    VkPipelineDepthStencilStateCreateInfo depth{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = VK_TRUE;
     depth.depthWriteEnable = VK_TRUE;
     depth.depthCompareOp = VK_COMPARE_OP_LESS;
@@ -151,7 +160,8 @@ inline VkPipeline create_mesh_pipeline(VkDevice device, VkPipelineLayout layout,
     blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                       VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     const bool has_color = color_format != VK_FORMAT_UNDEFINED;
-    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkPipelineColorBlendStateCreateInfo blend{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = has_color ? 1 : 0;
     blend.pAttachments = &blend_attachment;
     const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};

@@ -33,7 +33,7 @@ struct AccessState {
     VkPipelineStageFlags2 write_stages = 0;  // stages of the last write (0: none pending)
     VkAccessFlags2 write_access = 0;
     VkPipelineStageFlags2 visible_stages = 0;  // stages the last write is already visible to
-    VkPipelineStageFlags2 read_stages = 0;  // reads since the last write (for write-after-read)
+    VkPipelineStageFlags2 read_stages = 0;     // reads since the last write (for write-after-read)
 };
 
 // A range of an image's mip levels and array layers; the defaults cover the whole image.

@@ -20,11 +20,11 @@ namespace brume {
 
 // What a quality preset changes: resolutions and step counts, never code paths.
 struct HostSettings {
-    std::uint32_t shadow_resolution = 512;   // texels per side of each cascade
-    std::uint32_t view_steps = 192;          // sphere-tracing steps of a view ray
-    std::uint32_t shadow_steps = 128;        // steps of a shadow ray
-    float shadow_distance_m = 400.0f;        // view distance the 4 cascades cover
-    float max_distance_m = 4000.0f;          // rays end here (sky beyond)
+    std::uint32_t shadow_resolution = 512;  // texels per side of each cascade
+    std::uint32_t view_steps = 192;         // sphere-tracing steps of a view ray
+    std::uint32_t shadow_steps = 128;       // steps of a shadow ray
+    float shadow_distance_m = 400.0f;       // view distance the 4 cascades cover
+    float max_distance_m = 4000.0f;         // rays end here (sky beyond)
 };
 HostSettings host_settings(Quality quality);
 
@@ -46,8 +46,7 @@ class HostScene {
 public:
     // Uploads the terrain, primitives and lights; allocates the frame's images. Throws
     // brume::Error on a scene that cannot be rendered (limits are checked before allocating).
-    HostScene(gpu::Context& context, const Scene& scene, std::uint32_t width,
-              std::uint32_t height);
+    HostScene(gpu::Context& context, const Scene& scene, std::uint32_t width, std::uint32_t height);
     ~HostScene();
     HostScene(const HostScene&) = delete;
     HostScene& operator=(const HostScene&) = delete;

@@ -24,12 +24,12 @@ struct CameraKey {
 struct CameraDesc {
     glm::vec3 position{0.0f, 2.0f, 10.0f};
     glm::vec3 target{0.0f, 0.0f, 0.0f};
-    float fov_y_deg = 60.0f;      // vertical field of view
-    float near_m = 0.1f;          // reverse-Z infinite projection: depth = near / view_z
+    float fov_y_deg = 60.0f;       // vertical field of view
+    float near_m = 0.1f;           // reverse-Z infinite projection: depth = near / view_z
     float exposure_ev100 = 14.0f;  // photographic exposure value at ISO 100
-    bool jitter = false;          // sub-pixel Halton(2,3) jitter per frame, for temporal passes
-    std::vector<CameraKey> path;  // when not empty, overrides position/target/fov per frame
-    float fps = 30.0f;            // frame rate that maps frame indices to path time
+    bool jitter = false;           // sub-pixel Halton(2,3) jitter per frame, for temporal passes
+    std::vector<CameraKey> path;   // when not empty, overrides position/target/fov per frame
+    float fps = 30.0f;             // frame rate that maps frame indices to path time
 };
 
 struct SunDesc {
@@ -77,7 +77,7 @@ struct AtmosphereDesc {
 
 struct PointLight {
     glm::vec3 position{0.0f};
-    glm::vec3 color{1.0f};     // linear RGB tint
+    glm::vec3 color{1.0f};        // linear RGB tint
     float intensity_cd = 100.0f;  // luminous intensity
     float range_m = 20.0f;        // influence ends smoothly at this distance
     bool shadows = true;          // one shadow ray per pixel against the scene geometry
@@ -91,10 +91,10 @@ enum class SdfOp : std::uint32_t { union_ = 0, subtract = 1 };
 struct SdfPrimitive {
     SdfShape shape = SdfShape::box;
     SdfOp op = SdfOp::union_;
-    glm::vec3 center{0.0f};      // box, sphere
-    glm::vec3 half_extents{1.0f};  // box
-    float rotation_y_deg = 0.0f;   // box: rotation about +Y
-    float radius_m = 1.0f;         // sphere, capsule; box: edge rounding
+    glm::vec3 center{0.0f};                  // box, sphere
+    glm::vec3 half_extents{1.0f};            // box
+    float rotation_y_deg = 0.0f;             // box: rotation about +Y
+    float radius_m = 1.0f;                   // sphere, capsule; box: edge rounding
     glm::vec3 a{0.0f}, b{0.0f, 1.0f, 0.0f};  // capsule segment
     glm::vec3 albedo{0.5f};
 };
@@ -195,7 +195,7 @@ struct OutputDesc {
 
 struct Scene {
     int version = 1;
-    std::string source;  // file the scene came from ("<default>" when embedded), for errors
+    std::string source;    // file the scene came from ("<default>" when embedded), for errors
     std::string base_dir;  // folder that relative paths in the file resolve against
     CameraDesc camera;
     SunDesc sun;
@@ -221,8 +221,8 @@ struct SceneLimits {
     static constexpr std::uint32_t max_point_lights = 1024;
     static constexpr std::uint32_t max_primitives = 1024;
     static constexpr std::uint32_t max_medium_volumes = 4096;
-    static constexpr std::uint32_t max_density_texture_side = 256;       // texels
-    static constexpr std::uint64_t max_density_texels = 16u << 20;       // all textures
+    static constexpr std::uint32_t max_density_texture_side = 256;  // texels
+    static constexpr std::uint64_t max_density_texels = 16u << 20;  // all textures
     static constexpr std::uint32_t max_terrain_resolution = 8192;
     static constexpr float max_coordinate_m = 1.0e6f;
 };

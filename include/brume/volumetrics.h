@@ -49,7 +49,7 @@ enum class ShadowDepth : std::uint32_t {
 
 struct VolumetricsDesc {
     gpu::Context* context = nullptr;
-    Quality quality = Quality::high;  // froxel size and slices, march steps: never code paths
+    Quality quality = Quality::high;      // froxel size and slices, march steps: never code paths
     std::uint32_t width = 0, height = 0;  // the engine's render resolution
     DepthConvention depth_convention = DepthConvention::reverse_z_infinite;
     // The engine's depth image, sampled: D32_SFLOAT or D16_UNORM (read through the depth
@@ -117,10 +117,10 @@ struct VolumetricsFrame {
     VkCommandBuffer command_buffer = VK_NULL_HANDLE;  // recording, on the context's queue family
     gpu::GpuTimer* timer = nullptr;                   // optional: GPU time per pass
 
-    gpu::Image* depth = nullptr;    // the engine's depth, in the context's convention and format
-    gpu::Image* motion = nullptr;   // optional: RG16F pixels to the previous frame (unused yet)
-    gpu::Image* color = nullptr;    // the engine's HDR colour
-    gpu::Image* output = nullptr;   // ColorOutput::separate: where the composite goes
+    gpu::Image* depth = nullptr;   // the engine's depth, in the context's convention and format
+    gpu::Image* motion = nullptr;  // optional: RG16F pixels to the previous frame (unused yet)
+    gpu::Image* color = nullptr;   // the engine's HDR colour
+    gpu::Image* output = nullptr;  // ColorOutput::separate: where the composite goes
     // The engine's images (and the fog AOVs) are handed back in this layout, visible to
     // these stages and accesses of its next work. An engine that then uses one of its
     // images elsewhere tells Brume its new state with gpu::Image::assume_layout (or wraps
@@ -153,8 +153,8 @@ enum class SkyScattering : std::uint32_t { marched, tables };
 
 // Switches a host may flip between frames (quality presets live in VolumetricsDesc).
 struct VolumetricsOptions {
-    bool sky = true;            // the sky pass (sky pixels, and aerial perspective beyond fog)
-    bool froxel_fog = true;     // the froxel volume (fog and the air in front, up to 10 km)
+    bool sky = true;         // the sky pass (sky pixels, and aerial perspective beyond fog)
+    bool froxel_fog = true;  // the froxel volume (fog and the air in front, up to 10 km)
     SkyScattering sky_scattering = SkyScattering::marched;
     // > 0: the media ray marched per pixel in that many steps instead of the froxel volume
     // (the benchmarks' yardstick; the air stays the sky pass's). At most 65536.
@@ -165,9 +165,9 @@ struct VolumetricsOptions {
 // (the sun's and moon's colour through the air, shared/atmosphere.h's parameterisation) and
 // the sky irradiance, with the parameter block that reads them.
 struct AtmosphereTables {
-    gpu::Buffer* parameters = nullptr;    // shared/atmosphere.h's AtmosphereParams (uniform)
-    gpu::Image* transmittance = nullptr;  // RGBA32F, sampled
-    gpu::Image* sky_irradiance = nullptr; // RGBA32F, sampled
+    gpu::Buffer* parameters = nullptr;     // shared/atmosphere.h's AtmosphereParams (uniform)
+    gpu::Image* transmittance = nullptr;   // RGBA32F, sampled
+    gpu::Image* sky_irradiance = nullptr;  // RGBA32F, sampled
 };
 
 // Steps per sky pixel and light of the marched sky at a quality preset.
@@ -192,8 +192,9 @@ public:
     // Brings the atmosphere's tables up to date (a no-op when the atmosphere, sun and moon
     // are those of the last update) in `cmd`, and returns them for the engine's lighting
     // that runs before record(). record() does the same itself.
-    AtmosphereTables record_atmosphere(VkCommandBuffer cmd, gpu::GpuTimer* timer, const AtmosphereDesc& atmosphere,
-                                       const SunDesc& sun, const MoonDesc& moon);
+    AtmosphereTables record_atmosphere(VkCommandBuffer cmd, gpu::GpuTimer* timer,
+                                       const AtmosphereDesc& atmosphere, const SunDesc& sun,
+                                       const MoonDesc& moon);
 
     // The next frame uses no history, as after frame.camera_cut.
     void reset_history();

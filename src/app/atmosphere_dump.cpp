@@ -44,7 +44,8 @@ io::ImageRGBA32F mosaic(const std::vector<float>& texels, glm::uvec3 size) {
     for (std::uint32_t z = 0; z < size.z; ++z) {
         const io::ImageRGBA32F s = slice(texels, size, z);
         for (std::uint32_t y = 0; y < size.y; ++y)
-            std::copy_n(s.at(0, y), size.x * 4, out.at((z % cols) * size.x, (z / cols) * size.y + y));
+            std::copy_n(s.at(0, y), size.x * 4,
+                        out.at((z % cols) * size.x, (z / cols) * size.y + y));
     }
     return out;
 }
@@ -54,9 +55,10 @@ io::ImageRGBA32F mosaic(const std::vector<float>& texels, glm::uvec3 size) {
 std::vector<std::string> dump_atmosphere_luts(gpu::Context& context, const Scene& scene,
                                               const std::string& out_dir) {
     if (!scene.atmosphere.enabled)
-        throw Error(fmt::format("{}: /atmosphere: the scene has no atmosphere to dump (add "
-                                "\"atmosphere\": \"earth\")",
-                                scene.source));
+        throw Error(
+            fmt::format("{}: /atmosphere: the scene has no atmosphere to dump (add "
+                        "\"atmosphere\": \"earth\")",
+                        scene.source));
     atmosphere::AtmosphereLuts luts(context, scene.atmosphere, scene.sun, scene.moon);
     context.state().immediate([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(context, cmd);
@@ -79,12 +81,13 @@ std::vector<std::string> dump_atmosphere_luts(gpu::Context& context, const Scene
     write_2d("sky_irradiance", luts.current().sky_irradiance);
     const glm::uvec3 size(shd::BR_SCATTERING_LUT_MU_S_SIZE, shd::BR_SCATTERING_LUT_MU_SIZE,
                           shd::BR_SCATTERING_LUT_R_SIZE);
-    for (auto [name, image] : {std::pair<const char*, gpu::Image*>{"rayleigh", &luts.current().rayleigh},
-                               {"mie", &luts.current().mie},
-                               {"multiple", &luts.current().multiple}}) {
+    for (auto [name, image] :
+         {std::pair<const char*, gpu::Image*>{"rayleigh", &luts.current().rayleigh},
+          {"mie", &luts.current().mie},
+          {"multiple", &luts.current().multiple}}) {
         const auto bytes = gpu::readback_image(context, *image);
-        const auto texels = io::decode_texels(image->desc().format, bytes,
-                                              std::size_t(size.x) * size.y * size.z);
+        const auto texels =
+            io::decode_texels(image->desc().format, bytes, std::size_t(size.x) * size.y * size.z);
         const auto exr = (dir / fmt::format("{}.exr", name)).string();
         io::write_exr(exr, mosaic(texels, size), io::ExrChannels::rgb, io::ExrPixelType::float32);
         files.push_back(exr);

@@ -34,21 +34,25 @@ Scene apply_render_options(const Scene& scene, const RenderOptions& options) {
     if (o.width == 0 || o.width > SceneLimits::max_width)
         throw Error(fmt::format("--width {}: must be in 1..{}", o.width, SceneLimits::max_width));
     if (o.height == 0 || o.height > SceneLimits::max_height)
-        throw Error(fmt::format("--height {}: must be in 1..{}", o.height, SceneLimits::max_height));
+        throw Error(
+            fmt::format("--height {}: must be in 1..{}", o.height, SceneLimits::max_height));
     if (std::uint64_t(o.width) * o.height > SceneLimits::max_pixels)
-        throw Error(fmt::format("{}x{}: more than {} pixels", o.width, o.height,
-                                SceneLimits::max_pixels));
+        throw Error(
+            fmt::format("{}x{}: more than {} pixels", o.width, o.height, SceneLimits::max_pixels));
     if (o.frames == 0 || o.frames > SceneLimits::max_frames)
-        throw Error(fmt::format("--frames {}: must be in 1..{}", o.frames, SceneLimits::max_frames));
+        throw Error(
+            fmt::format("--frames {}: must be in 1..{}", o.frames, SceneLimits::max_frames));
     for (const auto& aov : options.aovs)
         if (std::find(known_aovs().begin(), known_aovs().end(), aov) == known_aovs().end())
-            throw Error(fmt::format("--aov '{}': unknown; known AOVs are depth, normal, albedo, "
-                                    "motion, shadow, inscatter, transmittance, slice",
-                                    aov));
+            throw Error(
+                fmt::format("--aov '{}': unknown; known AOVs are depth, normal, albedo, "
+                            "motion, shadow, inscatter, transmittance, slice",
+                            aov));
     const bool fog = s.media.height_fog.enabled || !s.media.volumes.empty() || s.atmosphere.enabled;
     for (const auto& aov : options.aovs)
         if (!fog && (aov == "inscatter" || aov == "transmittance" || aov == "slice"))
-            throw Error(fmt::format("--aov {}: {} has no fog, fog volume or atmosphere", aov, s.source));
+            throw Error(
+                fmt::format("--aov {}: {} has no fog, fog volume or atmosphere", aov, s.source));
     return s;
 }
 
@@ -62,10 +66,11 @@ std::vector<std::string> unrendered_features(const Scene& scene) {
         const float mean = (t.x + t.y + t.z) / 3.0f;
         if (std::abs(t.x - mean) > 0.01f * mean || std::abs(t.y - mean) > 0.01f * mean ||
             std::abs(t.z - mean) > 0.01f * mean)
-            out.push_back(fmt::format("{}: /media/volumes/{}: coloured extinction is rendered "
-                                      "with its mean over R, G, B by the real-time path (brume "
-                                      "reference renders it per channel)",
-                                      scene.source, i));
+            out.push_back(
+                fmt::format("{}: /media/volumes/{}: coloured extinction is rendered "
+                            "with its mean over R, G, B by the real-time path (brume "
+                            "reference renders it per channel)",
+                            scene.source, i));
     }
     return out;
 }
@@ -91,12 +96,14 @@ public:
         VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
         pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
         pool.queueFamilyIndex = ctx.queue_family();
-        gpu::check_vk(vkCreateCommandPool(ctx.device(), &pool, nullptr, &pool_), "vkCreateCommandPool");
+        gpu::check_vk(vkCreateCommandPool(ctx.device(), &pool, nullptr, &pool_),
+                      "vkCreateCommandPool");
         VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
         alloc.commandPool = pool_;
         alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
         alloc.commandBufferCount = 1;
-        gpu::check_vk(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd_), "vkAllocateCommandBuffers");
+        gpu::check_vk(vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd_),
+                      "vkAllocateCommandBuffers");
         VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         gpu::check_vk(vkCreateFence(ctx.device(), &fence, nullptr, &fence_), "vkCreateFence");
     }
@@ -172,19 +179,22 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
             for (const auto& aov : options.aovs) {
                 const auto path = (dir / frame_name(aov, f, out.frames, "exr")).string();
                 if (aov == "depth") {
-                    io::write_exr(path, linear_depth(io::read_image_channel(context, host.depth()),
-                                                     scene.camera.near_m),
+                    io::write_exr(path,
+                                  linear_depth(io::read_image_channel(context, host.depth()),
+                                               scene.camera.near_m),
                                   "Z");
                 } else if (aov == "shadow") {
-                    io::write_exr(path, io::read_image_channel(context, host.sun_visibility()), "Y");
+                    io::write_exr(path, io::read_image_channel(context, host.sun_visibility()),
+                                  "Y");
                 } else if (aov == "inscatter") {
-                    io::write_exr(path, io::read_image_rgba(context, host.fog_in_scatter()), io::ExrChannels::rgb,
-                                  io::ExrPixelType::float32);
+                    io::write_exr(path, io::read_image_rgba(context, host.fog_in_scatter()),
+                                  io::ExrChannels::rgb, io::ExrPixelType::float32);
                 } else if (aov == "transmittance") {
                     io::write_exr(path, io::read_image_rgba(context, host.fog_transmittance()),
                                   io::ExrChannels::rgb, io::ExrPixelType::float32);
                 } else if (aov == "slice") {
-                    io::write_exr(path, io::read_image_channel(context, host.fog_in_scatter(), 3), "Y");
+                    io::write_exr(path, io::read_image_channel(context, host.fog_in_scatter(), 3),
+                                  "Y");
                 } else {
                     gpu::Image& img = aov == "normal"   ? host.normal()
                                       : aov == "albedo" ? host.albedo()
@@ -205,7 +215,8 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
     report.memory = context.memory_report();
     if (options.write_files) {
         const auto timing = (dir / "timing.json").string();
-        std::ofstream(timing) << gpu::format_timing_json(report.passes, context.info().name) << "\n";
+        std::ofstream(timing) << gpu::format_timing_json(report.passes, context.info().name)
+                              << "\n";
         report.files.push_back(timing);
         const auto table = (dir / "timing.txt").string();
         std::ofstream(table) << "device: " << context.info().name << "\n"
@@ -222,7 +233,8 @@ std::string format_memory_table(const std::vector<gpu::ResourceRecord>& memory) 
     std::string s = fmt::format("{:<{}}  {:>6}  {:>10}\n", "resource", width, "kind", "KiB");
     std::uint64_t total = 0;
     for (const auto& r : memory) {
-        s += fmt::format("{:<{}}  {:>6}  {:>10.1f}\n", r.name, width, r.kind, double(r.bytes) / 1024.0);
+        s += fmt::format("{:<{}}  {:>6}  {:>10.1f}\n", r.name, width, r.kind,
+                         double(r.bytes) / 1024.0);
         total += r.bytes;
     }
     s += fmt::format("{:<{}}  {:>6}  {:>10.1f}\n", "total", width, "", double(total) / 1024.0);

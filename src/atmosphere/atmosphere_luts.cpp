@@ -27,20 +27,20 @@ LutSet make_set(gpu::Context& ctx, int index) {
         {"atmosphere transmittance B", "atmosphere multiple scattering B", "atmosphere rayleigh B",
          "atmosphere mie B", "atmosphere orders 2+ B", "atmosphere sky irradiance B"}};
     LutSet s;
-    s.transmittance = make_lut(ctx, names[index][0], VK_FORMAT_R32G32B32A32_SFLOAT,
-                               gpu::ImageKind::image2d, shd::BR_TRANSMITTANCE_LUT_WIDTH,
-                               shd::BR_TRANSMITTANCE_LUT_HEIGHT);
-    s.multiple_scattering = make_lut(ctx, names[index][1], VK_FORMAT_R32G32B32A32_SFLOAT,
-                                     gpu::ImageKind::image2d, shd::BR_MULTIPLE_SCATTERING_LUT_SIZE,
-                                     shd::BR_MULTIPLE_SCATTERING_LUT_SIZE);
+    s.transmittance =
+        make_lut(ctx, names[index][0], VK_FORMAT_R32G32B32A32_SFLOAT, gpu::ImageKind::image2d,
+                 shd::BR_TRANSMITTANCE_LUT_WIDTH, shd::BR_TRANSMITTANCE_LUT_HEIGHT);
+    s.multiple_scattering =
+        make_lut(ctx, names[index][1], VK_FORMAT_R32G32B32A32_SFLOAT, gpu::ImageKind::image2d,
+                 shd::BR_MULTIPLE_SCATTERING_LUT_SIZE, shd::BR_MULTIPLE_SCATTERING_LUT_SIZE);
     gpu::Image* tables[3] = {&s.rayleigh, &s.mie, &s.multiple};
     for (int k = 0; k < 3; ++k)
         *tables[k] = make_lut(ctx, names[index][2 + k], VK_FORMAT_R16G16B16A16_SFLOAT,
                               gpu::ImageKind::image3d, shd::BR_SCATTERING_LUT_MU_S_SIZE,
                               shd::BR_SCATTERING_LUT_MU_SIZE, shd::BR_SCATTERING_LUT_R_SIZE);
-    s.sky_irradiance = make_lut(ctx, names[index][5], VK_FORMAT_R32G32B32A32_SFLOAT,
-                                gpu::ImageKind::image2d, shd::BR_SKY_IRRADIANCE_LUT_WIDTH,
-                                shd::BR_SKY_IRRADIANCE_LUT_HEIGHT);
+    s.sky_irradiance =
+        make_lut(ctx, names[index][5], VK_FORMAT_R32G32B32A32_SFLOAT, gpu::ImageKind::image2d,
+                 shd::BR_SKY_IRRADIANCE_LUT_WIDTH, shd::BR_SKY_IRRADIANCE_LUT_HEIGHT);
     return s;
 }
 
@@ -49,9 +49,9 @@ LutSet make_set(gpu::Context& ctx, int index) {
 AtmosphereLuts::AtmosphereLuts(gpu::Context& context, const AtmosphereDesc& atmosphere,
                                const SunDesc& sun, const MoonDesc& moon, const LutQuality& quality)
     : context_(context), quality_(quality) {
-    params_buffer_ = gpu::Buffer::create(context, "atmosphere parameters",
-                                         sizeof(shd::AtmosphereParams),
-                                         VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    params_buffer_ =
+        gpu::Buffer::create(context, "atmosphere parameters", sizeof(shd::AtmosphereParams),
+                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     sets_[0] = make_set(context, 0);
     sets_[1] = make_set(context, 1);
     invalidate(atmosphere, sun, moon);
@@ -78,11 +78,10 @@ bool AtmosphereLuts::record_update_slice(gpu::Recorder& rec, std::uint32_t max_r
         {
             gpu::ScopedPass pass(rec, "atmosphere transmittance");
             auto& p = context_.pipeline("atmosphere/transmittance");
-            rec.dispatch_over(p,
-                              {{"atmosphere", &params_buffer_},
-                               {"out_transmittance", &back.transmittance}},
-                              quality_.transmittance_steps,
-                              {shd::BR_TRANSMITTANCE_LUT_WIDTH, shd::BR_TRANSMITTANCE_LUT_HEIGHT, 1});
+            rec.dispatch_over(
+                p, {{"atmosphere", &params_buffer_}, {"out_transmittance", &back.transmittance}},
+                quality_.transmittance_steps,
+                {shd::BR_TRANSMITTANCE_LUT_WIDTH, shd::BR_TRANSMITTANCE_LUT_HEIGHT, 1});
         }
         {
             gpu::ScopedPass pass(rec, "atmosphere multiple scattering");
@@ -110,8 +109,8 @@ bool AtmosphereLuts::record_update_slice(gpu::Recorder& rec, std::uint32_t max_r
         gpu::ScopedPass pass(rec, "atmosphere single scattering");
         const std::uint32_t push[3] = {next_slice_, quality_.single_scattering_steps,
                                        quality_.single_scattering_azimuths};
-        glm::uvec3 groups = p.groups_for({shd::BR_SCATTERING_LUT_MU_S_SIZE,
-                                          shd::BR_SCATTERING_LUT_MU_SIZE, count});
+        glm::uvec3 groups =
+            p.groups_for({shd::BR_SCATTERING_LUT_MU_S_SIZE, shd::BR_SCATTERING_LUT_MU_SIZE, count});
         rec.dispatch(p,
                      {{"atmosphere", &params_buffer_},
                       {"transmittance_lut", &back.transmittance},

@@ -6,7 +6,9 @@
 namespace brume::atmosphere {
 
 namespace {
-double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
+double deg_to_rad(double deg) {
+    return deg * std::numbers::pi / 180.0;
+}
 }  // namespace
 
 shd::AtmosphereParams make_atmosphere_params(const AtmosphereDesc& a, const SunDesc& sun,

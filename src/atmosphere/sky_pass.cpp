@@ -9,20 +9,26 @@ SkyPass::SkyPass(gpu::Context& context) : context_(context) {
                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
 }
 
-shd::SkyConstants SkyPass::constants(const CameraState& camera, std::uint32_t width, std::uint32_t height,
-                                     const ShadowCascades& cascades, const SunDesc& sun, const MoonDesc& moon,
+shd::SkyConstants SkyPass::constants(const CameraState& camera, std::uint32_t width,
+                                     std::uint32_t height, const ShadowCascades& cascades,
+                                     const SunDesc& sun, const MoonDesc& moon,
                                      std::uint32_t sky_steps, float start_depth_m) {
     shd::SkyConstants k{};
     k.inv_view_proj = glm::inverse(camera.view_proj_jittered);
     k.camera_position = glm::vec4(camera.position, camera.near_m);
-    k.resolution = glm::vec4(float(width), float(height), 1.0f / float(width), 1.0f / float(height));
+    k.resolution =
+        glm::vec4(float(width), float(height), 1.0f / float(width), 1.0f / float(height));
     k.camera_forward = glm::vec4(camera.forward, camera.near_m);
-    k.sun_direction = glm::vec4(glm::normalize(sun.direction), std::cos(glm::radians(sun.angular_radius_deg)));
+    k.sun_direction =
+        glm::vec4(glm::normalize(sun.direction), std::cos(glm::radians(sun.angular_radius_deg)));
     k.sun_illuminance = glm::vec4(sun.color * sun.illuminance_lux, 0.0f);
-    k.moon_direction = glm::vec4(glm::normalize(moon.direction), std::cos(glm::radians(moon.angular_radius_deg)));
-    k.moon_illuminance = glm::vec4(moon.enabled ? moon.color * moon.illuminance_lux : glm::vec3(0.0f), 0.0f);
+    k.moon_direction =
+        glm::vec4(glm::normalize(moon.direction), std::cos(glm::radians(moon.angular_radius_deg)));
+    k.moon_illuminance =
+        glm::vec4(moon.enabled ? moon.color * moon.illuminance_lux : glm::vec3(0.0f), 0.0f);
     const bool moon_key = cascades.moon;
-    k.cascade_light = glm::vec4(glm::vec3(moon_key ? k.moon_direction : k.sun_direction), moon_key ? 1.0f : 0.0f);
+    k.cascade_light =
+        glm::vec4(glm::vec3(moon_key ? k.moon_direction : k.sun_direction), moon_key ? 1.0f : 0.0f);
     const std::uint32_t count = cascades.image ? cascades.count : 0u;
     const float map_width = cascades.image ? float(cascades.image->desc().width) : 1.0f;
     const float map_height = cascades.image ? float(cascades.image->desc().height) : 1.0f;

@@ -29,8 +29,9 @@ public:
     // low sun (docs/pipeline.md). start_depth_m: the view-axis depth where the pass starts
     // (the froxel volume's far end when it holds the air in front; nearer surfaces are
     // then left alone), else 0.
-    static shd::SkyConstants constants(const CameraState& camera, std::uint32_t width, std::uint32_t height,
-                                       const ShadowCascades& cascades, const SunDesc& sun, const MoonDesc& moon,
+    static shd::SkyConstants constants(const CameraState& camera, std::uint32_t width,
+                                       std::uint32_t height, const ShadowCascades& cascades,
+                                       const SunDesc& sun, const MoonDesc& moon,
                                        std::uint32_t sky_steps, float start_depth_m = 0.0f);
 
     // depth: Brume's R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and

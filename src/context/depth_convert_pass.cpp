@@ -2,8 +2,9 @@
 
 namespace brume::context {
 
-void record_depth_convert_pass(gpu::Recorder& rec, gpu::Buffer& constants, const shd::DepthConversion& conversion,
-                               gpu::Image& host_depth, gpu::Image& brume_depth) {
+void record_depth_convert_pass(gpu::Recorder& rec, gpu::Buffer& constants,
+                               const shd::DepthConversion& conversion, gpu::Image& host_depth,
+                               gpu::Image& brume_depth) {
     rec.update_buffer(constants, &conversion, sizeof(conversion));
     gpu::ScopedPass pass(rec, "depth convert");
     auto& p = rec.context().pipeline("context/depth_convert");

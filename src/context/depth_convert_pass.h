@@ -8,8 +8,9 @@
 
 namespace brume::context {
 
-void record_depth_convert_pass(gpu::Recorder& rec, gpu::Buffer& constants, const shd::DepthConversion& conversion,
-                               gpu::Image& host_depth, gpu::Image& brume_depth);
+void record_depth_convert_pass(gpu::Recorder& rec, gpu::Buffer& constants,
+                               const shd::DepthConversion& conversion, gpu::Image& host_depth,
+                               gpu::Image& brume_depth);
 void record_color_copy_pass(gpu::Recorder& rec, gpu::Image& host_color, gpu::Image& output);
 
 }  // namespace brume::context

@@ -37,7 +37,8 @@ gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat forma
 }
 
 bool needs_froxels(const VolumetricsFrame& frame) {
-    return frame.media.height_fog.enabled || !frame.media.fog_volumes.empty() || frame.media.atmosphere.enabled;
+    return frame.media.height_fog.enabled || !frame.media.fog_volumes.empty() ||
+           frame.media.atmosphere.enabled;
 }
 
 // Creates the atmosphere's tables or starts their update when the atmosphere, sun or moon
@@ -46,7 +47,8 @@ void prepare_atmosphere(VolumetricsState& s, const AtmosphereDesc& atmosphere, c
                         const MoonDesc& moon) {
     if (!atmosphere.enabled) return;
     if (!s.atmosphere_luts) {
-        s.atmosphere_luts = std::make_unique<atmosphere::AtmosphereLuts>(*s.context, atmosphere, sun, moon);
+        s.atmosphere_luts =
+            std::make_unique<atmosphere::AtmosphereLuts>(*s.context, atmosphere, sun, moon);
         s.sky_pass = std::make_unique<atmosphere::SkyPass>(*s.context);
     } else if (!(atmosphere == s.atmosphere) || !(sun == s.sun) || !(moon == s.moon)) {
         s.atmosphere_luts->invalidate(atmosphere, sun, moon);
@@ -79,8 +81,8 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
             b.write(s.brume_depth);
         },
         [&s](gpu::Recorder& rec, core::PassResources& r) {
-            context::record_depth_convert_pass(rec, s.depth_conversion, s.conversion, r.image(s.host_depth),
-                                               r.image(s.brume_depth));
+            context::record_depth_convert_pass(rec, s.depth_conversion, s.conversion,
+                                               r.image(s.host_depth), r.image(s.brume_depth));
         });
     // 2. Where the composite goes: the engine's colour, or a copy of it in the output.
     if (shape.separate_output)
@@ -97,7 +99,9 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
     if (shape.atmosphere)
         g.add_pass(
             "atmosphere tables", [](core::PassBuilder&) {},
-            [&s](gpu::Recorder& rec, core::PassResources&) { s.atmosphere_luts->record_update(rec); });
+            [&s](gpu::Recorder& rec, core::PassResources&) {
+                s.atmosphere_luts->record_update(rec);
+            });
     // 4. The sky and the air beyond the froxel volume.
     if (shape.sky)
         g.add_pass(
@@ -108,11 +112,12 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
                 b.read_write(target);
             },
             [&s, target](gpu::Recorder& rec, core::PassResources& r) {
-                s.sky_pass->record(rec, *s.atmosphere_luts, s.sky, r.image(s.brume_depth), r.image(target),
-                                   r.image(s.cascades));
+                s.sky_pass->record(rec, *s.atmosphere_luts, s.sky, r.image(s.brume_depth),
+                                   r.image(target), r.image(s.cascades));
             });
     // 5. The froxel volume: the media and the air in front of every pixel, up to 10 km.
-    if (shape.froxels) s.froxels->declare(g, {s.brume_depth, s.cascades, target}, shape.brute_force_steps);
+    if (shape.froxels)
+        s.froxels->declare(g, {s.brume_depth, s.cascades, target}, shape.brute_force_steps);
     g.compile();
     s.shape = shape;
     s.graph_built = true;
@@ -123,18 +128,22 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
 std::uint32_t sky_march_steps(Quality quality) {
     // The sky pass's cost driver: steps per sky pixel and light.
     switch (quality) {
-        case Quality::low: return 24;
-        case Quality::medium: return 32;
-        case Quality::high: return 40;
-        case Quality::ultra: return 64;
+        case Quality::low:
+            return 24;
+        case Quality::medium:
+            return 32;
+        case Quality::high:
+            return 40;
+        case Quality::ultra:
+            return 64;
     }
     return 40;
 }
 
 void ensure_froxel_volume(VolumetricsState& s) {
     if (s.froxels) return;
-    s.froxels = std::make_unique<froxel::FroxelVolume>(*s.context, *s.ring, s.desc.width, s.desc.height,
-                                                       froxel::froxel_settings(s.desc.quality));
+    s.froxels = std::make_unique<froxel::FroxelVolume>(
+        *s.context, *s.ring, s.desc.width, s.desc.height, froxel::froxel_settings(s.desc.quality));
     s.froxel_lights_current = false;
 }
 
@@ -152,7 +161,8 @@ std::unique_ptr<VolumetricsContext> VolumetricsContext::create(const Volumetrics
     s.graph = std::make_unique<core::FrameGraph>(ctx, *s.ring, desc.width, desc.height);
     s.depth_conversion = gpu::Buffer::create(ctx, "depth conversion", sizeof(shd::DepthConversion),
                                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-    s.no_cascades = make_image(ctx, "no cascades", VK_FORMAT_R32_SFLOAT, 1, 1, gpu::ImageKind::image2d_array);
+    s.no_cascades =
+        make_image(ctx, "no cascades", VK_FORMAT_R32_SFLOAT, 1, 1, gpu::ImageKind::image2d_array);
     return c;
 }
 
@@ -163,12 +173,16 @@ void VolumetricsContext::set_options(const VolumetricsOptions& options) {
         throw Error("VolumetricsOptions.sky_scattering: unknown mode");
     state_->options = options;
 }
-const VolumetricsOptions& VolumetricsContext::options() const { return state_->options; }
-const VolumetricsDesc& VolumetricsContext::desc() const { return state_->desc; }
+const VolumetricsOptions& VolumetricsContext::options() const {
+    return state_->options;
+}
+const VolumetricsDesc& VolumetricsContext::desc() const {
+    return state_->desc;
+}
 
 AtmosphereTables VolumetricsContext::record_atmosphere(VkCommandBuffer cmd, gpu::GpuTimer* timer,
-                                                       const AtmosphereDesc& atmosphere, const SunDesc& sun,
-                                                       const MoonDesc& moon) {
+                                                       const AtmosphereDesc& atmosphere,
+                                                       const SunDesc& sun, const MoonDesc& moon) {
     if (!atmosphere.enabled) throw Error("record_atmosphere: the atmosphere is not enabled");
     VolumetricsState& s = *state_;
     gpu::Recorder rec(*s.context, cmd, timer);
@@ -183,16 +197,17 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     const VolumetricsDesc& desc = s.desc;
     check_frame(desc, frame);
     if (s.last_frame_number && frame.clock.frame_number <= *s.last_frame_number)
-        throw Error(fmt::format("frame.clock.frame_number: {} after {}; it must grow each recorded frame",
-                                frame.clock.frame_number, *s.last_frame_number));
+        throw Error(
+            fmt::format("frame.clock.frame_number: {} after {}; it must grow each recorded frame",
+                        frame.clock.frame_number, *s.last_frame_number));
 
-    const CameraState camera =
-        core::camera_from_matrices(frame.camera, desc.depth_convention, desc.width, desc.height, "frame.camera");
+    const CameraState camera = core::camera_from_matrices(frame.camera, desc.depth_convention,
+                                                          desc.width, desc.height, "frame.camera");
     const bool cut = frame.camera_cut || !s.last_frame_number;
     const CameraState previous =
         cut ? camera
-            : core::camera_from_matrices(frame.previous_camera, desc.depth_convention, desc.width, desc.height,
-                                         "frame.previous_camera");
+            : core::camera_from_matrices(frame.previous_camera, desc.depth_convention, desc.width,
+                                         desc.height, "frame.previous_camera");
     const core::PerspectiveDepth perspective =
         core::check_projection(frame.camera.projection, desc.depth_convention, "frame.camera");
     // The lights reach the froxel volume when they change (its history of them is dropped then).
@@ -200,7 +215,8 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     next.clear();
     for (const PointLight& l : frame.point_lights) next.push_back(core::gpu_point_light(l));
     const bool lights_changed = next.size() != s.lights.size() ||
-                                (!next.empty() && std::memcmp(next.data(), s.lights.data(), next.size() * sizeof(next[0])) != 0);
+                                (!next.empty() && std::memcmp(next.data(), s.lights.data(),
+                                                              next.size() * sizeof(next[0])) != 0);
     if (lights_changed) s.lights.swap(next);
     const bool froxels_wanted = s.options.froxel_fog && (s.froxels || needs_froxels(frame));
     if (froxels_wanted) ensure_froxel_volume(s);
@@ -227,13 +243,16 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     if (cut || s.froxel_history_reset) s.graph->invalidate_history();
 
     // The CPU side of the frame: constants, uploads.
-    s.conversion = core::depth_conversion(perspective, desc.depth_convention, desc.width, desc.height);
+    s.conversion =
+        core::depth_conversion(perspective, desc.depth_convention, desc.width, desc.height);
     // The sky pass starts where the froxel volume (which holds the air in front) ends; the
     // brute-force march holds the media only, so with it the sky pass keeps all the air.
     const bool froxel_air = shape.froxels && shape.brute_force_steps == 0;
-    const std::uint32_t steps = s.options.sky_scattering == SkyScattering::tables ? 0u : sky_march_steps(desc.quality);
-    s.sky = atmosphere::SkyPass::constants(camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon,
-                                           steps, froxel_air ? s.froxels->settings().far_m : 0.0f);
+    const std::uint32_t steps =
+        s.options.sky_scattering == SkyScattering::tables ? 0u : sky_march_steps(desc.quality);
+    s.sky = atmosphere::SkyPass::constants(camera, desc.width, desc.height, frame.cascades,
+                                           frame.sun, frame.moon, steps,
+                                           froxel_air ? s.froxels->settings().far_m : 0.0f);
     froxel::FroxelFrame f;
     if (shape.froxels) {
         f.camera = camera;
@@ -262,21 +281,27 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     s.graph->execute(rec);
 
     // The engine's images, and the AOVs it may read, are handed back as the frame asks.
-    gpu::Image* in_scatter = shape.froxels && shape.brute_force_steps == 0 ? &s.froxels->aov_in_scatter() : nullptr;
+    gpu::Image* in_scatter =
+        shape.froxels && shape.brute_force_steps == 0 ? &s.froxels->aov_in_scatter() : nullptr;
     gpu::Image* transmittance = in_scatter ? &s.froxels->aov_transmittance() : nullptr;
-    for (gpu::Image* image : {frame.depth, frame.color, frame.output, frame.cascades.image, in_scatter, transmittance})
-        if (image) rec.release_to_host(*image, frame.final_layout, frame.final_stages, frame.final_access);
+    for (gpu::Image* image :
+         {frame.depth, frame.color, frame.output, frame.cascades.image, in_scatter, transmittance})
+        if (image)
+            rec.release_to_host(*image, frame.final_layout, frame.final_stages, frame.final_access);
     s.last_frame_number = frame.clock.frame_number;
 }
 
-void VolumetricsContext::reset_history() { state_->froxel_history_reset = true; }
+void VolumetricsContext::reset_history() {
+    state_->froxel_history_reset = true;
+}
 
 gpu::Image& VolumetricsContext::fog_in_scatter() {
     if (!state_->froxels) throw Error("no fog or atmosphere has been recorded: no in-scatter AOV");
     return state_->froxels->aov_in_scatter();
 }
 gpu::Image& VolumetricsContext::fog_transmittance() {
-    if (!state_->froxels) throw Error("no fog or atmosphere has been recorded: no transmittance AOV");
+    if (!state_->froxels)
+        throw Error("no fog or atmosphere has been recorded: no transmittance AOV");
     return state_->froxels->aov_transmittance();
 }
 

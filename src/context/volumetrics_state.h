@@ -61,7 +61,7 @@ struct VolumetricsState {
     shd::SkyConstants sky{};  // the last recorded frame's (the sky pass's and the froxels')
     std::optional<std::uint64_t> last_frame_number;
     std::vector<shd::GpuPointLight> lights, next_lights;  // the last frame's; this one's (reused)
-    bool froxel_lights_current = false;  // the froxel volume has `lights`
+    bool froxel_lights_current = false;                   // the froxel volume has `lights`
     bool froxel_history_reset = false;
 };
 

@@ -12,8 +12,8 @@ glm::mat4 reverse_z_infinite_perspective(float fov_y_rad, float aspect, float ne
     const float f = 1.0f / std::tan(0.5f * fov_y_rad);
     glm::mat4 m(0.0f);  // glm is column-major: m[column][row]
     m[0][0] = f / aspect;
-    m[1][1] = -f;  // Vulkan clip space has +Y down
-    m[2][3] = -1.0f;  // clip.w = -view_z
+    m[1][1] = -f;      // Vulkan clip space has +Y down
+    m[2][3] = -1.0f;   // clip.w = -view_z
     m[3][2] = near_m;  // clip.z = near, so depth = near / -view_z
     return m;
 }

@@ -9,16 +9,31 @@
 
 namespace brume::core {
 
-void PassBuilder::read(GraphImage image) { uses_.push_back({image.id, true, false, false}); }
-void PassBuilder::write(GraphImage image) { uses_.push_back({image.id, false, true, false}); }
-void PassBuilder::read_write(GraphImage image) { uses_.push_back({image.id, true, true, false}); }
-void PassBuilder::read_history(GraphImage image) { uses_.push_back({image.id, true, false, true}); }
+void PassBuilder::read(GraphImage image) {
+    uses_.push_back({image.id, true, false, false});
+}
+void PassBuilder::write(GraphImage image) {
+    uses_.push_back({image.id, false, true, false});
+}
+void PassBuilder::read_write(GraphImage image) {
+    uses_.push_back({image.id, true, true, false});
+}
+void PassBuilder::read_history(GraphImage image) {
+    uses_.push_back({image.id, true, false, true});
+}
 
-gpu::Image& PassResources::image(GraphImage image) { return graph_.image(image); }
-gpu::Image& PassResources::history(GraphImage image) { return graph_.history(image); }
-bool PassResources::history_valid(GraphImage image) const { return graph_.history_valid(image); }
+gpu::Image& PassResources::image(GraphImage image) {
+    return graph_.image(image);
+}
+gpu::Image& PassResources::history(GraphImage image) {
+    return graph_.history(image);
+}
+bool PassResources::history_valid(GraphImage image) const {
+    return graph_.history_valid(image);
+}
 
-FrameGraph::FrameGraph(gpu::Context& context, FrameRing& ring, std::uint32_t width, std::uint32_t height)
+FrameGraph::FrameGraph(gpu::Context& context, FrameRing& ring, std::uint32_t width,
+                       std::uint32_t height)
     : context_(context), ring_(ring), width_(width), height_(height) {}
 
 GraphImage FrameGraph::import_image(const std::string& name) {
@@ -31,9 +46,11 @@ GraphImage FrameGraph::import_image(const std::string& name) {
 }
 
 GraphImage FrameGraph::create_image(const GraphImageDesc& desc, Lifetime lifetime) {
-    if (lifetime == Lifetime::imported) throw Error(fmt::format("frame graph: '{}': import it instead", desc.name));
+    if (lifetime == Lifetime::imported)
+        throw Error(fmt::format("frame graph: '{}': import it instead", desc.name));
     if (desc.extent.x == 0 && !(desc.scale > 0.0f && desc.scale <= 4.0f))
-        throw Error(fmt::format("frame graph: '{}': resolution scale {} outside (0, 4]", desc.name, desc.scale));
+        throw Error(fmt::format("frame graph: '{}': resolution scale {} outside (0, 4]", desc.name,
+                                desc.scale));
     Entry e;
     e.name = desc.name;
     e.desc = desc;
@@ -43,12 +60,14 @@ GraphImage FrameGraph::create_image(const GraphImageDesc& desc, Lifetime lifetim
     return {std::uint32_t(images_.size() - 1)};
 }
 
-void FrameGraph::add_pass(const std::string& name, const std::function<void(PassBuilder&)>& setup, Record record) {
+void FrameGraph::add_pass(const std::string& name, const std::function<void(PassBuilder&)>& setup,
+                          Record record) {
     PassBuilder b;
     setup(b);
     for (const PassBuilder::Use& u : b.uses_)
         if (u.image >= images_.size())
-            throw Error(fmt::format("frame graph: pass '{}' uses an image the graph does not hold", name));
+            throw Error(
+                fmt::format("frame graph: pass '{}' uses an image the graph does not hold", name));
     passes_.push_back({name, std::move(b.uses_), std::move(record), false});
     compiled_ = false;
 }
@@ -90,11 +109,13 @@ void FrameGraph::allocate(Entry& e) {
 }
 
 FrameGraph::Entry& FrameGraph::entry(GraphImage image, const char* what) {
-    if (image.id >= images_.size()) throw Error(fmt::format("frame graph: {}: no such image", what));
+    if (image.id >= images_.size())
+        throw Error(fmt::format("frame graph: {}: no such image", what));
     return images_[image.id];
 }
 const FrameGraph::Entry& FrameGraph::entry(GraphImage image, const char* what) const {
-    if (image.id >= images_.size()) throw Error(fmt::format("frame graph: {}: no such image", what));
+    if (image.id >= images_.size())
+        throw Error(fmt::format("frame graph: {}: no such image", what));
     return images_[image.id];
 }
 
@@ -106,13 +127,15 @@ void FrameGraph::compile() {
             const Entry& e = images_[u.image];
             if (u.history) {
                 if (e.lifetime != Lifetime::history)
-                    throw Error(fmt::format("frame graph: pass '{}' reads last frame's '{}', which has no history",
-                                            p.name, e.name));
+                    throw Error(fmt::format(
+                        "frame graph: pass '{}' reads last frame's '{}', which has no history",
+                        p.name, e.name));
                 continue;
             }
             if (u.reads && !written[u.image] && e.lifetime != Lifetime::imported)
-                throw Error(fmt::format("frame graph: pass '{}' reads '{}', which no earlier pass writes", p.name,
-                                        e.name));
+                throw Error(
+                    fmt::format("frame graph: pass '{}' reads '{}', which no earlier pass writes",
+                                p.name, e.name));
         }
         for (const PassBuilder::Use& u : p.uses)
             if (u.writes) written[u.image] = true;
@@ -124,9 +147,12 @@ void FrameGraph::compile() {
         needed[i] = images_[i].lifetime != Lifetime::transient;
     for (std::size_t k = passes_.size(); k-- > 0;) {
         Pass& p = passes_[k];
-        const bool writes = std::any_of(p.uses.begin(), p.uses.end(), [](const PassBuilder::Use& u) { return u.writes; });
-        p.culled = writes && std::none_of(p.uses.begin(), p.uses.end(),
-                                          [&](const PassBuilder::Use& u) { return u.writes && needed[u.image]; });
+        const bool writes = std::any_of(p.uses.begin(), p.uses.end(),
+                                        [](const PassBuilder::Use& u) { return u.writes; });
+        p.culled =
+            writes && std::none_of(p.uses.begin(), p.uses.end(), [&](const PassBuilder::Use& u) {
+                return u.writes && needed[u.image];
+            });
         if (p.culled) continue;
         for (const PassBuilder::Use& u : p.uses)
             if (u.reads && !u.history) needed[u.image] = true;
@@ -138,7 +164,8 @@ void FrameGraph::compile() {
 void FrameGraph::bind_import(GraphImage image, gpu::Image& bound) {
     Entry& e = entry(image, "bind_import");
     if (e.lifetime != Lifetime::imported)
-        throw Error(fmt::format("frame graph: '{}' is the graph's own image, not an import", e.name));
+        throw Error(
+            fmt::format("frame graph: '{}' is the graph's own image, not an import", e.name));
     e.bound = &bound;
 }
 
@@ -158,8 +185,9 @@ void FrameGraph::execute(gpu::Recorder& rec) {
         if (p.culled) continue;
         for (const PassBuilder::Use& u : p.uses)
             if (images_[u.image].lifetime == Lifetime::imported && !images_[u.image].bound)
-                throw Error(fmt::format("frame graph: pass '{}' needs '{}', which is not bound this frame", p.name,
-                                        images_[u.image].name));
+                throw Error(
+                    fmt::format("frame graph: pass '{}' needs '{}', which is not bound this frame",
+                                p.name, images_[u.image].name));
     }
     PassResources resources(*this);
     for (Pass& p : passes_)
@@ -190,14 +218,17 @@ gpu::Image& FrameGraph::image(GraphImage image) {
         if (!e.bound) throw Error(fmt::format("frame graph: '{}' is not bound this frame", e.name));
         return *e.bound;
     }
-    if (!e.images[e.current]) throw Error(fmt::format("frame graph: '{}' is not allocated (compile first)", e.name));
+    if (!e.images[e.current])
+        throw Error(fmt::format("frame graph: '{}' is not allocated (compile first)", e.name));
     return e.images[e.current];
 }
 
 gpu::Image& FrameGraph::history(GraphImage image) {
     Entry& e = entry(image, "history");
-    if (e.lifetime != Lifetime::history) throw Error(fmt::format("frame graph: '{}' has no history", e.name));
-    if (!e.images[1u - e.current]) throw Error(fmt::format("frame graph: '{}' is not allocated (compile first)", e.name));
+    if (e.lifetime != Lifetime::history)
+        throw Error(fmt::format("frame graph: '{}' has no history", e.name));
+    if (!e.images[1u - e.current])
+        throw Error(fmt::format("frame graph: '{}' is not allocated (compile first)", e.name));
     return e.images[1u - e.current];
 }
 
@@ -220,7 +251,8 @@ std::string FrameGraph::describe() const {
         std::string reads, writes;
         for (const PassBuilder::Use& u : p.uses) {
             const std::string& n = images_[u.image].name;
-            if (u.reads) reads += (reads.empty() ? "" : ", ") + (u.history ? "last frame's " + n : n);
+            if (u.reads)
+                reads += (reads.empty() ? "" : ", ") + (u.history ? "last frame's " + n : n);
             if (u.writes) writes += (writes.empty() ? "" : ", ") + n;
         }
         out += fmt::format("{}: reads {}; writes {}\n", p.name, reads.empty() ? "-" : reads,

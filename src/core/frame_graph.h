@@ -92,7 +92,8 @@ public:
     GraphImage import_image(const std::string& name);
     GraphImage create_image(const GraphImageDesc& desc, Lifetime lifetime);
     // Declares a pass: `setup` names what it reads and writes, `record` dispatches it.
-    void add_pass(const std::string& name, const std::function<void(PassBuilder&)>& setup, Record record);
+    void add_pass(const std::string& name, const std::function<void(PassBuilder&)>& setup,
+                  Record record);
     // Forgets every pass and image (their images are retired to the ring).
     void clear();
 
@@ -125,12 +126,12 @@ private:
         std::string name;
         GraphImageDesc desc;
         Lifetime lifetime = Lifetime::transient;
-        gpu::Image images[2];       // [current] this frame's; history: [1 - current] last frame's
+        gpu::Image images[2];         // [current] this frame's; history: [1 - current] last frame's
         gpu::Image* bound = nullptr;  // imported
         std::uint32_t current = 0;
         bool history_valid = false;
-        bool written_last = false;    // history: written by the last executed frame
-        bool read_outside = false;    // persistent / imported: someone outside the graph reads it
+        bool written_last = false;  // history: written by the last executed frame
+        bool read_outside = false;  // persistent / imported: someone outside the graph reads it
     };
     struct Pass {
         std::string name;

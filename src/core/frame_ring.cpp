@@ -19,17 +19,20 @@ constexpr std::uint64_t k_staging_alignment = 16;
 FrameRing::FrameRing(gpu::Context& context, std::uint32_t frames_in_flight)
     : context_(context), frames_in_flight_(frames_in_flight) {
     if (frames_in_flight == 0 || frames_in_flight > k_max_frames_in_flight)
-        throw Error(fmt::format("frames in flight: {} is outside 1 .. {}", frames_in_flight, k_max_frames_in_flight));
+        throw Error(fmt::format("frames in flight: {} is outside 1 .. {}", frames_in_flight,
+                                k_max_frames_in_flight));
 }
 
 void FrameRing::begin_frame(std::uint64_t number) {
     if (started_ && number <= frame_)
-        throw Error(fmt::format("frame number {} after {}: it must grow each recorded frame", number, frame_));
+        throw Error(fmt::format("frame number {} after {}: it must grow each recorded frame",
+                                number, frame_));
     frame_ = number;
     started_ = true;
     // Frame `number` may only start once `number - frames_in_flight` completed, so whatever
     // was retired while recording that frame or earlier is unused now.
-    while (!retired_.empty() && retired_.front().frame + frames_in_flight_ <= number) retired_.pop_front();
+    while (!retired_.empty() && retired_.front().frame + frames_in_flight_ <= number)
+        retired_.pop_front();
     slots_[slot()].used = 0;
 }
 
@@ -45,14 +48,16 @@ void FrameRing::upload(gpu::Recorder& rec, gpu::Buffer& dst, const void* data, s
                        std::uint64_t dst_offset) {
     if (bytes == 0) return;
     if (dst_offset + bytes > dst.size())
-        throw Error(fmt::format("upload of {} bytes at {} into '{}' of {} bytes", bytes, dst_offset, dst.name(),
-                                dst.size()));
+        throw Error(fmt::format("upload of {} bytes at {} into '{}' of {} bytes", bytes, dst_offset,
+                                dst.name(), dst.size()));
     Slot& s = slots_[slot()];
-    std::uint64_t at = (s.used + k_staging_alignment - 1) / k_staging_alignment * k_staging_alignment;
+    std::uint64_t at =
+        (s.used + k_staging_alignment - 1) / k_staging_alignment * k_staging_alignment;
     if (!s.staging || at + bytes > s.staging.size()) {
         // A bigger buffer (twice the last, so a slot settles at its largest frame's need);
         // this frame's earlier copies still read the old one, so it is retired, not freed.
-        std::uint64_t size = std::max(k_initial_staging_bytes, s.staging ? 2 * s.staging.size() : 0);
+        std::uint64_t size =
+            std::max(k_initial_staging_bytes, s.staging ? 2 * s.staging.size() : 0);
         while (size < bytes) size *= 2;
         retire(std::move(s.staging));
         s.staging = gpu::Buffer::create(context_, fmt::format("staging ring slot {}", slot()), size,

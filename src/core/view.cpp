@@ -29,15 +29,21 @@ DepthConvention classify(float a, float b) {
 
 const char* to_string(DepthConvention convention) {
     switch (convention) {
-        case DepthConvention::reverse_z_infinite: return "reverse_z_infinite";
-        case DepthConvention::reverse_z_finite: return "reverse_z_finite";
-        case DepthConvention::forward_z: return "forward_z";
+        case DepthConvention::reverse_z_infinite:
+            return "reverse_z_infinite";
+        case DepthConvention::reverse_z_finite:
+            return "reverse_z_finite";
+        case DepthConvention::forward_z:
+            return "forward_z";
     }
     return "unknown";
 }
 
-PerspectiveDepth check_projection(const glm::mat4& p, DepthConvention convention, const std::string& field) {
-    auto fail = [&](const std::string& why) { throw Error(fmt::format("{}.projection: {}", field, why)); };
+PerspectiveDepth check_projection(const glm::mat4& p, DepthConvention convention,
+                                  const std::string& field) {
+    auto fail = [&](const std::string& why) {
+        throw Error(fmt::format("{}.projection: {}", field, why));
+    };
     if (!finite(p)) fail("not finite");
     // glm is column-major: p[column][row]; clip.w = p[2][3] view_z + p[3][3].
     if (p[3][3] != 0.0f || p[0][3] != 0.0f || p[1][3] != 0.0f || !(p[2][3] < 0.0f))
@@ -53,16 +59,22 @@ PerspectiveDepth check_projection(const glm::mat4& p, DepthConvention convention
     if (!(d.b != 0.0f)) fail("singular (depth does not depend on distance)");
     const DepthConvention actual = classify(d.a, d.b);
     if (actual != convention)
-        fail(fmt::format("the context's depth convention is {}, but the projection maps depth as {} "
-                         "(near plane to depth {})",
-                         to_string(convention), to_string(actual), actual == DepthConvention::forward_z ? 0 : 1));
+        fail(
+            fmt::format("the context's depth convention is {}, but the projection maps depth as {} "
+                        "(near plane to depth {})",
+                        to_string(convention), to_string(actual),
+                        actual == DepthConvention::forward_z ? 0 : 1));
     // view_depth = b / (d + a) at device depth d; the near plane is d = 1 (reverse), 0 (forward).
     d.near_m = convention == DepthConvention::forward_z ? d.b / d.a : d.b / (1.0f + d.a);
-    if (!(d.near_m > 0.0f) || !std::isfinite(d.near_m)) fail("the near plane is not in front of the camera");
-    if (convention == DepthConvention::reverse_z_finite || convention == DepthConvention::forward_z) {
+    if (!(d.near_m > 0.0f) || !std::isfinite(d.near_m))
+        fail("the near plane is not in front of the camera");
+    if (convention == DepthConvention::reverse_z_finite ||
+        convention == DepthConvention::forward_z) {
         // The far plane: d = 0 (reverse), 1 (forward).
-        const float far_m = convention == DepthConvention::forward_z ? d.b / (1.0f + d.a) : d.b / d.a;
-        if (convention == DepthConvention::forward_z && d.a == -1.0f) return d;  // infinite forward-Z
+        const float far_m =
+            convention == DepthConvention::forward_z ? d.b / (1.0f + d.a) : d.b / d.a;
+        if (convention == DepthConvention::forward_z && d.a == -1.0f)
+            return d;  // infinite forward-Z
         if (!(far_m > d.near_m)) fail("the far plane is not beyond the near plane");
     }
     return d;
@@ -77,19 +89,22 @@ glm::mat4 jittered_projection(const glm::mat4& projection, glm::vec2 jitter_px, 
     return j;
 }
 
-CameraState camera_from_matrices(const CameraMatrices& m, DepthConvention convention, std::uint32_t width,
-                                 std::uint32_t height, const std::string& field) {
+CameraState camera_from_matrices(const CameraMatrices& m, DepthConvention convention,
+                                 std::uint32_t width, std::uint32_t height,
+                                 const std::string& field) {
     if (!finite(m.view)) throw Error(fmt::format("{}.view: not finite", field));
-    if (!std::isfinite(m.jitter_px.x) || !std::isfinite(m.jitter_px.y) || std::abs(m.jitter_px.x) > 1.0f ||
-        std::abs(m.jitter_px.y) > 1.0f)
+    if (!std::isfinite(m.jitter_px.x) || !std::isfinite(m.jitter_px.y) ||
+        std::abs(m.jitter_px.x) > 1.0f || std::abs(m.jitter_px.y) > 1.0f)
         throw Error(fmt::format("{}.jitter_px: must be finite and within a pixel", field));
     const glm::mat3 r(m.view);
     const glm::mat3 rtr = glm::transpose(r) * r;
     for (int c = 0; c < 3; ++c)
         for (int i = 0; i < 3; ++i)
             if (std::abs(rtr[c][i] - (c == i ? 1.0f : 0.0f)) > 1e-3f)
-                throw Error(fmt::format("{}.view: not a rigid transform (rotation and translation only)", field));
-    if (m.view[0][3] != 0.0f || m.view[1][3] != 0.0f || m.view[2][3] != 0.0f || m.view[3][3] != 1.0f)
+                throw Error(fmt::format(
+                    "{}.view: not a rigid transform (rotation and translation only)", field));
+    if (m.view[0][3] != 0.0f || m.view[1][3] != 0.0f || m.view[2][3] != 0.0f ||
+        m.view[3][3] != 1.0f)
         throw Error(fmt::format("{}.view: the last row must be (0, 0, 0, 1)", field));
     const PerspectiveDepth depth = check_projection(m.projection, convention, field);
     const float k = -m.projection[2][3];
@@ -128,7 +143,8 @@ shd::DepthConversion depth_conversion(const PerspectiveDepth& depth, DepthConven
     // d_brume = near (d + a) / b; for reverse-Z infinite a = 0 and b = near exactly, so the
     // scale is exactly 1 and the depth passes through unchanged.
     const float scale = depth.near_m / depth.b;
-    c.params = glm::vec4(scale, depth.a * scale, convention == DepthConvention::forward_z ? 1.0f : 0.0f, 0.0f);
+    c.params = glm::vec4(scale, depth.a * scale,
+                         convention == DepthConvention::forward_z ? 1.0f : 0.0f, 0.0f);
     c.size = glm::uvec4(width, height, 0u, 0u);
     return c;
 }

@@ -15,10 +15,14 @@ HostSettings host_settings(Quality quality) {
     // Shadow resolution and ray steps scale together: a ray that stops early leaves holes
     // at grazing angles no matter how fine the shadow map is.
     switch (quality) {
-        case Quality::low: return {256, 96, 64, 150.0f, 2000.0f};  // cascades: 4 x 256^2
-        case Quality::medium: return {384, 128, 96, 250.0f, 3000.0f};
-        case Quality::high: return {512, 192, 128, 400.0f, 4000.0f};
-        case Quality::ultra: return {1024, 256, 160, 600.0f, 6000.0f};
+        case Quality::low:
+            return {256, 96, 64, 150.0f, 2000.0f};  // cascades: 4 x 256^2
+        case Quality::medium:
+            return {384, 128, 96, 250.0f, 3000.0f};
+        case Quality::high:
+            return {512, 192, 128, 400.0f, 4000.0f};
+        case Quality::ultra:
+            return {1024, 256, 160, 600.0f, 6000.0f};
     }
     return {};
 }
@@ -30,10 +34,11 @@ HostSceneData make_host_scene_data(const Scene& scene) {
     if (d.terrain_enabled) {
         d.terrain = scene::build_heightfield(geo.terrain, scene.base_dir, scene.source);
         d.terrain_albedo = geo.terrain.albedo;
-        const glm::vec2 extent =
-            glm::vec2(static_cast<float>(d.terrain.width - 1), static_cast<float>(d.terrain.height - 1)) *
-            d.terrain.metres_per_texel;
-        d.bounds_min = glm::vec3(d.terrain.origin_xz.x, d.terrain.min_height_m, d.terrain.origin_xz.y);
+        const glm::vec2 extent = glm::vec2(static_cast<float>(d.terrain.width - 1),
+                                           static_cast<float>(d.terrain.height - 1)) *
+                                 d.terrain.metres_per_texel;
+        d.bounds_min =
+            glm::vec3(d.terrain.origin_xz.x, d.terrain.min_height_m, d.terrain.origin_xz.y);
         d.bounds_max = glm::vec3(d.terrain.origin_xz.x + extent.x, d.terrain.max_height_m,
                                  d.terrain.origin_xz.y + extent.y);
     } else {
@@ -44,7 +49,8 @@ HostSceneData make_host_scene_data(const Scene& scene) {
     }
     for (const auto& p : geo.primitives) {
         shd::GpuPrimitive g{};
-        g.kind = glm::uvec4(static_cast<std::uint32_t>(p.shape), static_cast<std::uint32_t>(p.op), 0, 0);
+        g.kind =
+            glm::uvec4(static_cast<std::uint32_t>(p.shape), static_cast<std::uint32_t>(p.op), 0, 0);
         g.albedo = glm::vec4(p.albedo, 0.0f);
         glm::vec3 lo, hi;
         switch (p.shape) {
@@ -53,7 +59,8 @@ HostSceneData make_host_scene_data(const Scene& scene) {
                 g.half_extents = glm::vec4(p.half_extents, 0.0f);
                 g.seg_a = glm::vec4(std::cos(glm::radians(p.rotation_y_deg)),
                                     std::sin(glm::radians(p.rotation_y_deg)), 0.0f, 0.0f);
-                const float r = glm::length(glm::vec2(p.half_extents.x, p.half_extents.z));  // any +Y rotation
+                const float r =
+                    glm::length(glm::vec2(p.half_extents.x, p.half_extents.z));  // any +Y rotation
                 lo = p.center - glm::vec3(r, p.half_extents.y, r);
                 hi = p.center + glm::vec3(r, p.half_extents.y, r);
                 break;
@@ -111,9 +118,8 @@ float cascade_split(float near_m, float far_m, std::uint32_t i) {
 
 shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostSceneData& data,
                                              const HostSettings& settings,
-                                             const CameraState& camera,
-                                             const CameraState& previous, std::uint32_t width,
-                                             std::uint32_t height) {
+                                             const CameraState& camera, const CameraState& previous,
+                                             std::uint32_t width, std::uint32_t height) {
     shd::HostFrameConstants c{};
     c.view_proj = camera.view_proj_jittered;
     c.inv_view_proj = glm::inverse(camera.view_proj_jittered);
@@ -128,8 +134,8 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
     c.sun_illuminance = glm::vec4(scene.sun.color * scene.sun.illuminance_lux, 0.0f);
     const glm::vec3 moon = glm::normalize(scene.moon.direction);
     c.moon_direction = glm::vec4(moon, 0.0f);
-    c.moon_illuminance =
-        glm::vec4(scene.moon.enabled ? scene.moon.color * scene.moon.illuminance_lux : glm::vec3(0.0f), 0.0f);
+    c.moon_illuminance = glm::vec4(
+        scene.moon.enabled ? scene.moon.color * scene.moon.illuminance_lux : glm::vec3(0.0f), 0.0f);
     // The cascades follow the light that casts the night's or the day's shadows: the sun
     // while it is above the horizon, else a moon that is (the sun below the horizon lights
     // no surface; the moon by day is ~1e-6 of the sun and left unshadowed, like the sky).
@@ -140,9 +146,9 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
     const float slope = data.terrain.max_slope;
     c.terrain = glm::vec4(data.terrain.metres_per_texel, 1.0f / std::sqrt(1.0f + slope * slope),
                           data.terrain.origin_xz.x, data.terrain.origin_xz.y);
-    c.terrain_extent = glm::vec4(static_cast<float>(data.terrain.width),
-                                 static_cast<float>(data.terrain.height),
-                                 data.terrain_enabled ? 1.0f : 0.0f, 0.0f);
+    c.terrain_extent =
+        glm::vec4(static_cast<float>(data.terrain.width), static_cast<float>(data.terrain.height),
+                  data.terrain_enabled ? 1.0f : 0.0f, 0.0f);
     c.terrain_albedo = glm::vec4(data.terrain_albedo, 0.0f);
     c.counts = glm::uvec4(static_cast<std::uint32_t>(data.primitives.size()),
                           static_cast<std::uint32_t>(data.lights.size()), settings.view_steps,
@@ -164,11 +170,12 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
     const float near_split = std::max(camera.near_m, 0.5f);
     const float res = static_cast<float>(settings.shadow_resolution);
     for (std::uint32_t i = 0; i < shd::BR_CASCADE_COUNT; ++i) {
-        const float d0 = i == 0 ? camera.near_m : cascade_split(near_split, settings.shadow_distance_m, i);
+        const float d0 =
+            i == 0 ? camera.near_m : cascade_split(near_split, settings.shadow_distance_m, i);
         const float d1 = cascade_split(near_split, settings.shadow_distance_m, i + 1);
         float z = std::min(0.5f * (1.0f + k2) * (d0 + d1), d1);
-        const float r = std::sqrt(std::max((z - d0) * (z - d0) + k2 * d0 * d0,
-                                           (d1 - z) * (d1 - z) + k2 * d1 * d1));
+        const float r = std::sqrt(
+            std::max((z - d0) * (z - d0) + k2 * d0 * d0, (d1 - z) * (d1 - z) + k2 * d1 * d1));
         const glm::vec3 centre = camera.position + camera.forward * z;
         const float texel = 2.0f * r / res;
         const float u = std::floor(glm::dot(centre, right) / texel) * texel;

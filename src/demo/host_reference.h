@@ -23,8 +23,8 @@ struct HostCpuEvaluator {
     GpuPointLight br_point_light(uint i) const { return data->lights[i]; }
     float br_cascade_texel(ivec3 t) const {
         const auto res = std::size_t(frame.cascade_params.x);
-        return (*cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res +
-                                 std::size_t(t.x)];
+        return (
+            *cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
     }
 
 #include "shared/scene_sdf_body.h"

@@ -14,15 +14,14 @@ namespace {
 
 void check_resolution(std::uint32_t width, std::uint32_t height) {
     if (width == 0 || height == 0 || width > SceneLimits::max_width ||
-        height > SceneLimits::max_height ||
-        std::uint64_t(width) * height > SceneLimits::max_pixels)
+        height > SceneLimits::max_height || std::uint64_t(width) * height > SceneLimits::max_pixels)
         throw Error(fmt::format("output size {}x{} is outside 1x1 .. {}x{} ({} pixels at most)",
                                 width, height, SceneLimits::max_width, SceneLimits::max_height,
                                 SceneLimits::max_pixels));
 }
 
-gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat format,
-                      std::uint32_t w, std::uint32_t h, std::uint32_t layers = 1) {
+gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat format, std::uint32_t w,
+                      std::uint32_t h, std::uint32_t layers = 1) {
     gpu::ImageDesc d;
     d.name = name;
     d.format = format;
@@ -40,7 +39,8 @@ void allocate_frame_images(HostSceneState& s) {
     s.albedo = make_image(ctx, "host albedo", VK_FORMAT_R8G8B8A8_UNORM, s.width, s.height);
     s.motion = make_image(ctx, "host motion", VK_FORMAT_R16G16_SFLOAT, s.width, s.height);
     s.color = make_image(ctx, "host colour", VK_FORMAT_R16G16B16A16_SFLOAT, s.width, s.height);
-    s.sun_visibility = make_image(ctx, "host sun visibility", VK_FORMAT_R16_SFLOAT, s.width, s.height);
+    s.sun_visibility =
+        make_image(ctx, "host sun visibility", VK_FORMAT_R16_SFLOAT, s.width, s.height);
 }
 
 }  // namespace
@@ -64,8 +64,8 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     s.data = make_host_scene_data(scene);
 
     const auto& hf = s.data.terrain;
-    s.terrain_heights = make_image(context, "terrain heights", VK_FORMAT_R32_SFLOAT, hf.width,
-                                   hf.height);
+    s.terrain_heights =
+        make_image(context, "terrain heights", VK_FORMAT_R32_SFLOAT, hf.width, hf.height);
     gpu::upload_image(context, s.terrain_heights, gpu::as_bytes_of(hf.heights_m));
 
     // Storage buffers may not be empty: keep one unused element when a list is.
@@ -80,9 +80,9 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
         std::max<std::size_t>(1, s.data.lights.size()) * sizeof(shd::GpuPointLight), ssbo);
     if (!s.data.lights.empty())
         gpu::upload_buffer(context, s.light_buffer, gpu::as_bytes_of(s.data.lights));
-    s.frame_buffer = gpu::Buffer::create(context, "host frame constants",
-                                         sizeof(shd::HostFrameConstants),
-                                         VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    s.frame_buffer =
+        gpu::Buffer::create(context, "host frame constants", sizeof(shd::HostFrameConstants),
+                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const std::uint32_t res = s.settings.shadow_resolution;
     s.cascades = make_image(context, "sun shadow cascades", VK_FORMAT_R32_SFLOAT, res, res,
                             shd::BR_CASCADE_COUNT);
@@ -100,8 +100,10 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     s.volumetrics = VolumetricsContext::create(desc);
     s.fog_volumes = scene.media.volumes;
     for (std::size_t i = 0; i < s.fog_volumes.size(); ++i)
-        froxel::validate_fog_volume(s.fog_volumes[i], fmt::format("{}: fog volume {}", scene.source, i));
-    if (scene.media.height_fog.enabled || !scene.media.volumes.empty() || scene.atmosphere.enabled) {
+        froxel::validate_fog_volume(s.fog_volumes[i],
+                                    fmt::format("{}: fog volume {}", scene.source, i));
+    if (scene.media.height_fog.enabled || !scene.media.volumes.empty() ||
+        scene.atmosphere.enabled) {
         ensure_froxel_volume(s.volumetrics->state());
         s.froxels = s.volumetrics->state().froxels.get();
     }
@@ -109,21 +111,22 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
 
 HostScene::~HostScene() = default;
 
-void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
-                             gpu::GpuTimer* timer, const HostTargets& targets) {
+void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu::GpuTimer* timer,
+                             const HostTargets& targets) {
     HostSceneState& s = *state_;
     gpu::Image& depth = targets.depth ? *targets.depth : s.depth;
     gpu::Image& color = targets.color ? *targets.color : s.color;
     for (gpu::Image* img : {&depth, &color})
         if (img->desc().width != s.width || img->desc().height != s.height)
-            throw Error(fmt::format("HostScene::record_frame: target '{}' is {}x{}, the scene "
-                                    "renders {}x{}",
-                                    img->desc().name, img->desc().width, img->desc().height,
-                                    s.width, s.height));
+            throw Error(fmt::format(
+                "HostScene::record_frame: target '{}' is {}x{}, the scene "
+                "renders {}x{}",
+                img->desc().name, img->desc().width, img->desc().height, s.width, s.height));
     if (depth.desc().format != VK_FORMAT_R32_SFLOAT ||
         color.desc().format != VK_FORMAT_R16G16B16A16_SFLOAT)
-        throw Error("HostScene::record_frame: depth must be R32_SFLOAT and colour "
-                    "R16G16B16A16_SFLOAT storage images");
+        throw Error(
+            "HostScene::record_frame: depth must be R32_SFLOAT and colour "
+            "R16G16B16A16_SFLOAT storage images");
 
     s.camera = camera_for_frame(s.scene, frame_index, s.width, s.height);
     // A camera cut (first frame) has no history: the previous camera is the current one.
@@ -141,7 +144,8 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     }
     AtmosphereTables tables;
     if (s.scene.atmosphere.enabled) {
-        tables = s.volumetrics->record_atmosphere(cmd, timer, s.scene.atmosphere, s.scene.sun, s.scene.moon);
+        tables = s.volumetrics->record_atmosphere(cmd, timer, s.scene.atmosphere, s.scene.sun,
+                                                  s.scene.moon);
         s.atmosphere_luts = s.volumetrics->state().atmosphere_luts.get();
     }
     {
@@ -156,8 +160,8 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     cascades.depth = ShadowDepth::reverse;  // light-axis heights: larger is nearer the light
     cascades.moon = s.constants.cascade_light.w > 0.5f;
     for (std::uint32_t i = 0; i < shd::BR_CASCADE_COUNT; ++i) {
-        cascades.world_to_clip[i] =
-            shd::cascade_world_to_clip(glm::vec3(s.constants.cascade_light), s.constants.cascade_center[i]);
+        cascades.world_to_clip[i] = shd::cascade_world_to_clip(glm::vec3(s.constants.cascade_light),
+                                                               s.constants.cascade_center[i]);
         cascades.end_depth_m[i] = s.constants.cascade_far[int(i)];
     }
     VolumetricsFrame f;
@@ -170,7 +174,8 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     f.final_stages = targets.final_stages;
     f.final_access = targets.final_access;
     f.camera = {s.camera.view, s.camera.proj, s.camera.jitter_px};
-    f.previous_camera = {s.previous_camera.view, s.previous_camera.proj, s.previous_camera.jitter_px};
+    f.previous_camera = {s.previous_camera.view, s.previous_camera.proj,
+                         s.previous_camera.jitter_px};
     f.camera_cut = !s.has_previous;
     f.clock.time_s = double(frame_index) / double(s.scene.camera.fps);
     f.clock.delta_time_s = 1.0f / s.scene.camera.fps;
@@ -194,17 +199,24 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index,
     s.has_previous = true;
 }
 
-void HostScene::set_sky_pass(bool enabled) { state_->options.sky = enabled; }
-void HostScene::set_froxel_fog(bool enabled) { state_->options.froxel_fog = enabled; }
-void HostScene::reset_history() { state_->volumetrics->reset_history(); }
+void HostScene::set_sky_pass(bool enabled) {
+    state_->options.sky = enabled;
+}
+void HostScene::set_froxel_fog(bool enabled) {
+    state_->options.froxel_fog = enabled;
+}
+void HostScene::reset_history() {
+    state_->volumetrics->reset_history();
+}
 void HostScene::set_fog_brute_force(std::uint32_t steps) {
     if (steps > 65536) throw Error("HostScene::set_fog_brute_force: at most 65536 steps");
     state_->options.fog_brute_force_steps = steps;
 }
 void HostScene::set_fog_volumes(std::span<const MediumVolume> volumes) {
     if (!state_->froxels)
-        throw Error("HostScene::set_fog_volumes: the scene has no froxel volume (give it fog, a "
-                    "volume or an atmosphere)");
+        throw Error(
+            "HostScene::set_fog_volumes: the scene has no froxel volume (give it fog, a "
+            "volume or an atmosphere)");
     if (volumes.size() > froxel::k_max_fog_volumes)
         throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(),
                                 froxel::k_max_fog_volumes));
@@ -213,21 +225,46 @@ void HostScene::set_fog_volumes(std::span<const MediumVolume> volumes) {
     state_->fog_volumes.assign(volumes.begin(), volumes.end());
 }
 void HostScene::set_sky_scattering(SkyScattering scattering) {
-    state_->options.sky_scattering =
-        scattering == SkyScattering::tables ? brume::SkyScattering::tables : brume::SkyScattering::marched;
+    state_->options.sky_scattering = scattering == SkyScattering::tables
+                                         ? brume::SkyScattering::tables
+                                         : brume::SkyScattering::marched;
 }
-const CameraState& HostScene::camera() const { return state_->camera; }
-const CameraState& HostScene::previous_camera() const { return state_->previous_camera; }
-const HostSettings& HostScene::settings() const { return state_->settings; }
-std::uint32_t HostScene::width() const { return state_->width; }
-std::uint32_t HostScene::height() const { return state_->height; }
-gpu::Image& HostScene::depth() { return state_->depth; }
-gpu::Image& HostScene::normal() { return state_->normal; }
-gpu::Image& HostScene::albedo() { return state_->albedo; }
-gpu::Image& HostScene::motion() { return state_->motion; }
-gpu::Image& HostScene::cascades() { return state_->cascades; }
-gpu::Image& HostScene::color() { return state_->color; }
-gpu::Image& HostScene::sun_visibility() { return state_->sun_visibility; }
+const CameraState& HostScene::camera() const {
+    return state_->camera;
+}
+const CameraState& HostScene::previous_camera() const {
+    return state_->previous_camera;
+}
+const HostSettings& HostScene::settings() const {
+    return state_->settings;
+}
+std::uint32_t HostScene::width() const {
+    return state_->width;
+}
+std::uint32_t HostScene::height() const {
+    return state_->height;
+}
+gpu::Image& HostScene::depth() {
+    return state_->depth;
+}
+gpu::Image& HostScene::normal() {
+    return state_->normal;
+}
+gpu::Image& HostScene::albedo() {
+    return state_->albedo;
+}
+gpu::Image& HostScene::motion() {
+    return state_->motion;
+}
+gpu::Image& HostScene::cascades() {
+    return state_->cascades;
+}
+gpu::Image& HostScene::color() {
+    return state_->color;
+}
+gpu::Image& HostScene::sun_visibility() {
+    return state_->sun_visibility;
+}
 gpu::Image& HostScene::fog_in_scatter() {
     if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no in-scatter AOV");
     return state_->volumetrics->fog_in_scatter();

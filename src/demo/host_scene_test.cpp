@@ -124,10 +124,12 @@ TEST_F(HostSceneTest, GBufferMatchesCpuReference) {
         const float a = f.depth.pixels[i * 4], b = ref.depth[i];
         if ((a > 0.0f) != (b > 0.0f)) return false;
         if (std::abs(a - b) > 1e-4f * b) return false;
-        const glm::vec3 na(f.normal.pixels[i * 4], f.normal.pixels[i * 4 + 1], f.normal.pixels[i * 4 + 2]);
+        const glm::vec3 na(f.normal.pixels[i * 4], f.normal.pixels[i * 4 + 1],
+                           f.normal.pixels[i * 4 + 2]);
         if (b > 0.0f && glm::dot(na, glm::vec3(ref.normal[i])) < 0.999f) return false;
         for (int c = 0; c < 3; ++c)
-            if (std::abs(f.albedo.pixels[i * 4 + c] - ref.albedo[i][c]) > 0.6f / 255.0f) return false;
+            if (std::abs(f.albedo.pixels[i * 4 + c] - ref.albedo[i][c]) > 0.6f / 255.0f)
+                return false;
         return true;
     });
     EXPECT_LT(bad, 0.01);
@@ -158,8 +160,8 @@ TEST_F(HostSceneTest, LightingMatchesCpuReference) {
     const Scene scene = small_scene();
     Frame f = render(scene, 96, 64);
     const auto& st = f.host->state();
-    const auto ref = reference_lighting(st.data, st.constants, channel(f.depth, 0), texels(f.normal),
-                                        texels(f.albedo), channel(f.cascades, 0));
+    const auto ref = reference_lighting(st.data, st.constants, channel(f.depth, 0),
+                                        texels(f.normal), texels(f.albedo), channel(f.cascades, 0));
     const double bad = failing_fraction(ref.size(), [&](std::size_t i) {
         for (int c = 0; c < 3; ++c) {
             const float a = f.color.pixels[i * 4 + c], b = ref[i][c];
@@ -192,8 +194,8 @@ Scene flat_ground_scene() {
 // near / 10 m. Tolerance: half-float colour (2^-11) and the tracer's hit epsilon (2 mm).
 TEST_F(HostSceneTest, FlatGroundMatchesClosedForm) {
     Scene s = flat_ground_scene();
-    s.sun.direction = glm::normalize(glm::vec3(0.0f, std::sin(glm::radians(35.0f)),
-                                               std::cos(glm::radians(35.0f))));
+    s.sun.direction = glm::normalize(
+        glm::vec3(0.0f, std::sin(glm::radians(35.0f)), std::cos(glm::radians(35.0f))));
     s.sun.illuminance_lux = 80000.0f;
     s.sky_luminance = glm::vec3(5000.0f);
     s.ground_luminance = glm::vec3(1000.0f);  // faces up: sees none of it

@@ -32,9 +32,8 @@ HostSceneData make_host_scene_data(const Scene& scene);
 // Constants of one frame: camera, sun, sky, terrain, counts, cascades.
 shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostSceneData& data,
                                              const HostSettings& settings,
-                                             const CameraState& camera,
-                                             const CameraState& previous, std::uint32_t width,
-                                             std::uint32_t height);
+                                             const CameraState& camera, const CameraState& previous,
+                                             std::uint32_t width, std::uint32_t height);
 
 // The camera of frame `index`: path pose at index / fps, Halton jitter when enabled.
 CameraState camera_for_frame(const Scene& scene, std::uint32_t index, std::uint32_t width,

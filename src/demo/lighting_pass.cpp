@@ -4,8 +4,8 @@
 
 namespace brume {
 
-void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth, gpu::Image& color,
-                          const AtmosphereTables* atmosphere) {
+void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth,
+                          gpu::Image& color, const AtmosphereTables* atmosphere) {
     gpu::ScopedPass pass(rec, "host lighting");
     std::array<gpu::Bind, 13> binds = {{{"frame", &s.frame_buffer},
                                         {"terrain_heights", &s.terrain_heights},

@@ -4,9 +4,9 @@ namespace brume::froxel {
 
 // The host's colour seen through the integrated volume at each pixel's depth
 // (froxel/apply.comp).
-void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth, gpu::Image& color,
-                       gpu::Image& aov_in_scatter, gpu::Image& aov_transmittance, std::uint32_t width,
-                       std::uint32_t height) {
+void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth,
+                       gpu::Image& color, gpu::Image& aov_in_scatter, gpu::Image& aov_transmittance,
+                       std::uint32_t width, std::uint32_t height) {
     gpu::ScopedPass pass(rec, "froxel apply");
     auto& p = rec.context().pipeline("froxel/apply");
     rec.dispatch(p,

@@ -19,11 +19,11 @@ struct FroxelPassResources {
     gpu::Image& froxel_depth;  // 2D: dilated
     gpu::Image& media;         // this frame's populate output
     gpu::Image& radiance;
-    gpu::Image& prev_media;    // last frame's, the history
+    gpu::Image& prev_media;  // last frame's, the history
     gpu::Image& prev_radiance;
     gpu::Image& phase;
-    gpu::Image& scatter;       // in-scatter, then integrated light
-    gpu::Image& extinction;    // extinction, then transmittance
+    gpu::Image& scatter;     // in-scatter, then integrated light
+    gpu::Image& extinction;  // extinction, then transmittance
     glm::uvec3 grid;
 };
 

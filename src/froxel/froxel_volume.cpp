@@ -16,10 +16,14 @@ FroxelSettings froxel_settings(Quality quality) {
     // Tiles of 16, 12, 8 and 6 pixels: at 1920x1080, 120x68, 160x90 (the talk's), 240x135
     // and 320x180 columns.
     switch (quality) {
-        case Quality::low: return {16, 48, 10000.0f, 0.1f, 0.9f};
-        case Quality::medium: return {12, 64, 10000.0f, 0.1f, 0.9f};
-        case Quality::high: return {8, 64, 10000.0f, 0.1f, 0.9f};
-        case Quality::ultra: return {6, 96, 10000.0f, 0.1f, 0.9f};
+        case Quality::low:
+            return {16, 48, 10000.0f, 0.1f, 0.9f};
+        case Quality::medium:
+            return {12, 64, 10000.0f, 0.1f, 0.9f};
+        case Quality::high:
+            return {8, 64, 10000.0f, 0.1f, 0.9f};
+        case Quality::ultra:
+            return {6, 96, 10000.0f, 0.1f, 0.9f};
     }
     return {};
 }
@@ -37,11 +41,12 @@ float halton(std::uint32_t i, std::uint32_t base) {
     return r;
 }
 
-
 }  // namespace
 
 // The scene file's rules (brume/scene_validate.h), so that the API refuses what a file would.
-void validate_fog_volume(const MediumVolume& v, const std::string& where) { validate(v, where); }
+void validate_fog_volume(const MediumVolume& v, const std::string& where) {
+    validate(v, where);
+}
 
 glm::quat fog_volume_orientation(const MediumVolume& v) {
     if (v.shape != VolumeShape::box) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
@@ -93,7 +98,8 @@ void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelC
         v.rotation.z = std::floor(
             std::clamp(shd::froxel_z01_from_depth(k.depth, std::max(z - r, near)), 0.0f, 1.0f) * D);
         v.rotation.w = std::min(
-            D - 1.0f, std::floor(std::clamp(shd::froxel_z01_from_depth(k.depth, z + r), 0.0f, 1.0f) * D));
+            D - 1.0f,
+            std::floor(std::clamp(shd::froxel_z01_from_depth(k.depth, z + r), 0.0f, 1.0f) * D));
         if (z - r <= near) {  // straddles the camera plane: everywhere on screen
             rects[i] = glm::ivec4(0, 0, columns.x - 1, columns.y - 1);
             continue;
@@ -101,17 +107,21 @@ void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelC
         // The screen rectangle of the sphere's bounding box's corners.
         glm::vec2 lo(1e30f), hi(-1e30f);
         for (int corner = 0; corner < 8; ++corner) {
-            const glm::vec3 q = c + glm::vec3(corner & 1 ? r : -r, corner & 2 ? r : -r, corner & 4 ? r : -r);
+            const glm::vec3 q =
+                c + glm::vec3(corner & 1 ? r : -r, corner & 2 ? r : -r, corner & 4 ? r : -r);
             const glm::vec4 clip = view_proj * glm::vec4(q, 1.0f);
             const glm::vec2 pixel = (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(k.screen);
             lo = glm::min(lo, pixel);
             hi = glm::max(hi, pixel);
         }
         const float tile = float(k.grid.w);
-        if (hi.x < 0.0f || hi.y < 0.0f || lo.x >= float(columns.x) * tile || lo.y >= float(columns.y) * tile)
+        if (hi.x < 0.0f || hi.y < 0.0f || lo.x >= float(columns.x) * tile ||
+            lo.y >= float(columns.y) * tile)
             continue;
-        const glm::ivec2 a = glm::clamp(glm::ivec2(glm::floor(lo / tile)), glm::ivec2(0), columns - 1);
-        const glm::ivec2 e = glm::clamp(glm::ivec2(glm::floor(hi / tile)), glm::ivec2(0), columns - 1);
+        const glm::ivec2 a =
+            glm::clamp(glm::ivec2(glm::floor(lo / tile)), glm::ivec2(0), columns - 1);
+        const glm::ivec2 e =
+            glm::clamp(glm::ivec2(glm::floor(hi / tile)), glm::ivec2(0), columns - 1);
         rects[i] = glm::ivec4(a, e);
     }
     for (b.bin_size = 4;; b.bin_size *= 2) {
@@ -121,7 +131,8 @@ void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelC
         std::uint64_t total = 0;
         for (const glm::ivec4& rect : rects)
             if (rect.z >= rect.x)
-                total += std::uint64_t(rect.z / s - rect.x / s + 1) * std::uint64_t(rect.w / s - rect.y / s + 1);
+                total += std::uint64_t(rect.z / s - rect.x / s + 1) *
+                         std::uint64_t(rect.w / s - rect.y / s + 1);
         if (total <= k_max_bin_entries || (b.bins_x == 1 && b.bins_y == 1)) break;
     }
     const int s = int(b.bin_size);
@@ -129,7 +140,8 @@ void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelC
     for (const glm::ivec4& rect : rects)
         if (rect.z >= rect.x)
             for (int y = rect.y / s; y <= rect.w / s; ++y)
-                for (int x = rect.x / s; x <= rect.z / s; ++x) ++b.bins[std::size_t(y) * b.bins_x + std::size_t(x)].y;
+                for (int x = rect.x / s; x <= rect.z / s; ++x)
+                    ++b.bins[std::size_t(y) * b.bins_x + std::size_t(x)].y;
     std::uint32_t offset = 0;
     for (glm::uvec2& bin : b.bins) {
         bin.x = offset;
@@ -151,33 +163,41 @@ FroxelVolume::FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::ui
     : context_(context), ring_(ring), settings_(settings), width_(width), height_(height) {
     if (width == 0 || height == 0) throw Error("froxel volume: the screen size must not be 0");
     if (settings.tile_px == 0 || settings.slices == 0 || !(settings.far_m > 0.0f) ||
-        !(settings.depth_k > 0.0f) || !(settings.history_weight >= 0.0f && settings.history_weight < 1.0f))
+        !(settings.depth_k > 0.0f) ||
+        !(settings.history_weight >= 0.0f && settings.history_weight < 1.0f))
         throw Error("froxel volume: invalid settings (tile, slices, far, k or history weight)");
     grid_ = glm::uvec3((width + settings.tile_px - 1) / settings.tile_px,
                        (height + settings.tile_px - 1) / settings.tile_px, settings.slices);
 
-    constants_buffer_ = gpu::Buffer::create(context, "froxel constants", sizeof(shd::FroxelConstants),
-                                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    constants_buffer_ =
+        gpu::Buffer::create(context, "froxel constants", sizeof(shd::FroxelConstants),
+                            VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     sky_buffer_ = gpu::Buffer::create(context, "froxel sky constants", sizeof(shd::SkyConstants),
                                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const std::uint64_t volume_bytes = std::uint64_t(k_max_fog_volumes) * sizeof(shd::GpuFogVolume);
-    const std::uint64_t light_bytes = std::uint64_t(SceneLimits::max_point_lights) * sizeof(shd::GpuPointLight);
-    volume_buffer_ = gpu::Buffer::create(context, "fog volumes", volume_bytes,
-                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    light_buffer_ = gpu::Buffer::create(context, "froxel point lights", light_bytes,
-                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const std::uint64_t light_bytes =
+        std::uint64_t(SceneLimits::max_point_lights) * sizeof(shd::GpuPointLight);
+    volume_buffer_ =
+        gpu::Buffer::create(context, "fog volumes", volume_bytes,
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    light_buffer_ =
+        gpu::Buffer::create(context, "froxel point lights", light_bytes,
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     const std::uint64_t bin_bytes = std::uint64_t(grid_.x) * grid_.y * sizeof(glm::uvec2);
     const std::uint64_t entry_bytes = std::uint64_t(k_max_bin_entries) * sizeof(std::uint32_t);
-    bin_buffer_ = gpu::Buffer::create(context, "fog volume bins", bin_bytes,
-                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    bin_entry_buffer_ = gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
-                                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    bin_buffer_ =
+        gpu::Buffer::create(context, "fog volume bins", bin_bytes,
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    bin_entry_buffer_ =
+        gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     set_fog_volumes({});
 }
 
 void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
     if (volumes.size() > k_max_fog_volumes)
-        throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(), k_max_fog_volumes));
+        throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(),
+                                k_max_fog_volumes));
     std::vector<shd::GpuFogVolume> gpu;
     gpu.reserve(volumes.size());
     std::vector<std::shared_ptr<const DensityTexture>> textures;
@@ -203,8 +223,9 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
             textures.push_back(d.texture);
             texels += (d.texture->texels.size() + 3) / 4 * 4;
             if (texels > SceneLimits::max_density_texels)
-                throw Error(fmt::format("fog volume {}: density_texture: the textures hold more than {} texels in all",
-                                        i, SceneLimits::max_density_texels));
+                throw Error(fmt::format(
+                    "fog volume {}: density_texture: the textures hold more than {} texels in all",
+                    i, SceneLimits::max_density_texels));
         }
         gpu.back().texture = glm::uvec4(d.texture->dims, std::uint32_t(first));
     }
@@ -226,8 +247,9 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
         if (!density_buffer_ || density_buffer_.size() < words.size() * 4) {
             // A frame in flight may still read the old pool: the ring frees it later.
             ring_.retire(std::move(density_buffer_));
-            density_buffer_ = gpu::Buffer::create(context_, "fog density textures", words.size() * 4,
-                                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+            density_buffer_ = gpu::Buffer::create(
+                context_, "fog density textures", words.size() * 4,
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
         }
         density_words_ = std::move(words);
         density_pending_ = true;
@@ -236,7 +258,8 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
     density_motion_ = std::move(motion);
     // Only a real change drops the media history (a VFX system may resubmit the same list).
     if (gpu.size() != volumes_.size() ||
-        (!gpu.empty() && std::memcmp(gpu.data(), volumes_.data(), gpu.size() * sizeof(gpu[0])) != 0))
+        (!gpu.empty() &&
+         std::memcmp(gpu.data(), volumes_.data(), gpu.size() * sizeof(gpu[0])) != 0))
         changed_ |= k_volumes_changed;
     volumes_ = std::move(gpu);
 }
@@ -246,7 +269,8 @@ void FroxelVolume::set_point_lights(std::span<const shd::GpuPointLight> lights) 
         throw Error(fmt::format("froxel volume: {} point lights, at most {}", lights.size(),
                                 SceneLimits::max_point_lights));
     if (lights.size() != lights_.size() ||
-        (!lights.empty() && std::memcmp(lights.data(), lights_.data(), lights.size() * sizeof(lights[0])) != 0))
+        (!lights.empty() &&
+         std::memcmp(lights.data(), lights_.data(), lights.size() * sizeof(lights[0])) != 0))
         changed_ |= k_lights_changed;
     lights_.assign(lights.begin(), lights.end());
 }
@@ -261,18 +285,20 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
     k.prev_camera_position = glm::vec4(frame.previous.position, frame.history_valid ? 1.0f : 0.0f);
     k.prev_camera_forward = glm::vec4(frame.previous.forward, 0.0f);
     k.grid = glm::uvec4(grid_, settings_.tile_px);
-    k.screen = glm::vec4(float(width_), float(height_), 1.0f / float(width_), 1.0f / float(height_));
+    k.screen =
+        glm::vec4(float(width_), float(height_), 1.0f / float(width_), 1.0f / float(height_));
     k.depth = shd::froxel_depth_params(cam.near_m, settings_.far_m, settings_.depth_k);
     // A 3D Halton point per frame (bases 2, 3, 5; 32-frame cycle) within the froxel.
     const std::uint32_t i = frame.jitter_index % 32u + 1u;
     const float w = settings_.history_weight;
     k.jitter = glm::vec4(halton(i, 2) - 0.5f, halton(i, 3) - 0.5f, halton(i, 5) - 0.5f, w);
-    k.exposure = glm::vec4(frame.pre_exposure, frame.previous_pre_exposure, frame.atmosphere ? 1.0f : 0.0f,
-                           float(changed_));
+    k.exposure = glm::vec4(frame.pre_exposure, frame.previous_pre_exposure,
+                           frame.atmosphere ? 1.0f : 0.0f, float(changed_));
     const HeightFogDesc& fog = frame.height_fog;
     k.sky_luminance = glm::vec4(frame.sky_luminance, 0.0f);
     k.ground_luminance = glm::vec4(frame.ground_luminance, 0.0f);
-    k.height_fog = glm::vec4(fog.density_per_m, fog.falloff_per_m, fog.base_height_m, fog.enabled ? 1.0f : 0.0f);
+    k.height_fog = glm::vec4(fog.density_per_m, fog.falloff_per_m, fog.base_height_m,
+                             fog.enabled ? 1.0f : 0.0f);
     k.height_fog_albedo = glm::vec4(fog.albedo, 0.0f);
     k.height_fog_phase = glm::vec4(fog.phase.g0, fog.phase.g1, fog.phase.w, 0.0f);
     if (frame.atmosphere) {
@@ -309,9 +335,11 @@ void FroxelVolume::prepare(gpu::Recorder& rec, const FroxelFrame& frame) {
     std::vector<shd::GpuFogVolume>& volumes = frame_volumes_;
     volumes.assign(volumes_.begin(), volumes_.end());
     for (std::size_t i = 0; i < volumes.size(); ++i) {
-        volumes[i].uvw_offset = glm::vec4(density_motion_[i].first + density_motion_[i].second * frame.time_s, 0.0f);
+        volumes[i].uvw_offset =
+            glm::vec4(density_motion_[i].first + density_motion_[i].second * frame.time_s, 0.0f);
         // A scrolling texture changes the media every frame: their history would smear it.
-        if (density_motion_[i].second != glm::vec3(0.0f) && volumes[i].texture.x != 0u) changed_ |= k_volumes_changed;
+        if (density_motion_[i].second != glm::vec3(0.0f) && volumes[i].texture.x != 0u)
+            changed_ |= k_volumes_changed;
     }
     constants_.exposure.w = float(changed_);
     bin_fog_volumes(volumes, constants_, frame.camera.view_proj, bins_);
@@ -323,24 +351,40 @@ void FroxelVolume::prepare(gpu::Recorder& rec, const FroxelFrame& frame) {
     // ring's staging memory.
     ring_.upload(rec, volume_buffer_, volumes.data(), volumes.size() * sizeof(shd::GpuFogVolume));
     ring_.upload(rec, bin_buffer_, bins.bins.data(), bins.bins.size() * sizeof(glm::uvec2));
-    ring_.upload(rec, bin_entry_buffer_, bins.entries.data(), bins.entries.size() * sizeof(std::uint32_t));
+    ring_.upload(rec, bin_entry_buffer_, bins.entries.data(),
+                 bins.entries.size() * sizeof(std::uint32_t));
     ring_.upload(rec, light_buffer_, lights_.data(), lights_.size() * sizeof(shd::GpuPointLight));
     if (density_pending_) {
-        ring_.upload(rec, density_buffer_, density_words_.data(), density_words_.size() * sizeof(std::uint32_t));
+        ring_.upload(rec, density_buffer_, density_words_.data(),
+                     density_words_.size() * sizeof(std::uint32_t));
         density_pending_ = false;
     }
 }
 
 FroxelPassResources FroxelVolume::pass_resources(core::PassResources& g) {
-    return {constants_buffer_,    sky_buffer_,           volume_buffer_,        light_buffer_,
-            bin_buffer_,          bin_entry_buffer_,     density_buffer_,       g.image(column_depth_),
-            g.image(froxel_depth_), g.image(media_),     g.image(radiance_),    g.history(media_),
-            g.history(radiance_), g.image(phase_),       g.image(scatter_),     g.image(extinction_),
+    return {constants_buffer_,
+            sky_buffer_,
+            volume_buffer_,
+            light_buffer_,
+            bin_buffer_,
+            bin_entry_buffer_,
+            density_buffer_,
+            g.image(column_depth_),
+            g.image(froxel_depth_),
+            g.image(media_),
+            g.image(radiance_),
+            g.history(media_),
+            g.history(radiance_),
+            g.image(phase_),
+            g.image(scatter_),
+            g.image(extinction_),
             grid_};
 }
 
-void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in, std::uint32_t brute_force_steps) {
-    if (brute_force_steps > 65536) throw Error("froxel brute-force march: steps must be in [0, 65536]");
+void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
+                           std::uint32_t brute_force_steps) {
+    if (brute_force_steps > 65536)
+        throw Error("froxel brute-force march: steps must be in [0, 65536]");
     graph_ = &graph;
     inputs_ = in;
     using core::Lifetime;
@@ -378,7 +422,8 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
                               {"volumes", &volume_buffer_},
                               {"lights", &light_buffer_},
                               {"sky", &sky_buffer_},
-                              {"cascades", &g.image(inputs_.cascades), rec.context().nearest_clamp_sampler()},
+                              {"cascades", &g.image(inputs_.cascades),
+                               rec.context().nearest_clamp_sampler()},
                               {"scene_depth", &g.image(inputs_.depth)},
                               {"color", &g.image(inputs_.target)},
                               {"bins", &bin_buffer_},
@@ -389,13 +434,16 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         return;
     }
     const glm::uvec3 columns(grid_.x, grid_.y, 1);
-    column_depth_ = image("froxel column depth", VK_FORMAT_R32_SFLOAT, columns, Lifetime::transient);
+    column_depth_ =
+        image("froxel column depth", VK_FORMAT_R32_SFLOAT, columns, Lifetime::transient);
     froxel_depth_ = image("froxel depth", VK_FORMAT_R32_SFLOAT, columns, Lifetime::transient);
     media_ = image("froxel media", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::history);
     radiance_ = image("froxel radiance", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::history);
     phase_ = image("froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_, Lifetime::transient);
-    scatter_ = image("froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
-    extinction_ = image("froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
+    scatter_ =
+        image("froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
+    extinction_ =
+        image("froxel extinction", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
 
     graph.add_pass(
         "froxel depth",
@@ -458,8 +506,9 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         },
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
-            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.target), g.image(aov_in_scatter_),
-                              g.image(aov_transmittance_), width_, height_);
+            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.target),
+                              g.image(aov_in_scatter_), g.image(aov_transmittance_), width_,
+                              height_);
             changed_ = 0;
         });
 }

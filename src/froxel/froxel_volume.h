@@ -34,11 +34,11 @@ namespace brume::froxel {
 
 // What a quality preset changes: the froxel size and the slice count, never code paths.
 struct FroxelSettings {
-    std::uint32_t tile_px = 8;       // screen pixels per froxel side
-    std::uint32_t slices = 64;       // depth slices
-    float far_m = 10000.0f;          // the volume's far end (view-axis depth)
-    float depth_k = 0.1f;            // the talk's distribution shape k (1/m): first slice ~1 m
-    float history_weight = 0.9f;     // populate's temporal accumulation (0: none)
+    std::uint32_t tile_px = 8;    // screen pixels per froxel side
+    std::uint32_t slices = 64;    // depth slices
+    float far_m = 10000.0f;       // the volume's far end (view-axis depth)
+    float depth_k = 0.1f;         // the talk's distribution shape k (1/m): first slice ~1 m
+    float history_weight = 0.9f;  // populate's temporal accumulation (0: none)
 };
 FroxelSettings froxel_settings(Quality quality);
 
@@ -62,16 +62,17 @@ struct FogVolumeBins {
 // Fills `out` (its vectors reused) and each volume's slice range.
 void bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
                      const glm::mat4& view_proj, FogVolumeBins& out);
-inline FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes, const shd::FroxelConstants& k,
-                                     const glm::mat4& view_proj) {
+inline FogVolumeBins bin_fog_volumes(std::vector<shd::GpuFogVolume>& volumes,
+                                     const shd::FroxelConstants& k, const glm::mat4& view_proj) {
     FogVolumeBins b;
     bin_fog_volumes(volumes, k, view_proj, b);
     return b;
 }
 
-// Checks a fog volume as the API receives it, by the scene file's own rules (brume/scene_validate.h):
-// throws brume::Error naming `where` (e.g. "fog volume 3") and the field when a size is not
-// positive, a coordinate, coefficient or emission not finite or a coefficient negative.
+// Checks a fog volume as the API receives it, by the scene file's own rules
+// (brume/scene_validate.h): throws brume::Error naming `where` (e.g. "fog volume 3") and the field
+// when a size is not positive, a coordinate, coefficient or emission not finite or a coefficient
+// negative.
 void validate_fog_volume(const MediumVolume& volume, const std::string& where);
 
 // A box's world-from-local rotation: yaw about +Y, then pitch about +X, then roll about +Z
@@ -84,16 +85,16 @@ shd::GpuFogVolume make_gpu_fog_volume(const MediumVolume& volume);
 
 // The inputs of one frame.
 struct FroxelFrame {
-    CameraState camera;             // this frame's (its unjittered matrices are used)
-    CameraState previous;           // last frame's, for reprojection
-    bool history_valid = false;     // false on the first frame and on camera cuts
-    float pre_exposure = 1.0f;      // the host's exposure scale (radiance -> display)
+    CameraState camera;          // this frame's (its unjittered matrices are used)
+    CameraState previous;        // last frame's, for reprojection
+    bool history_valid = false;  // false on the first frame and on camera cuts
+    float pre_exposure = 1.0f;   // the host's exposure scale (radiance -> display)
     float previous_pre_exposure = 1.0f;
-    std::uint32_t jitter_index = 0; // the froxel jitter sequence
-    float time_s = 0.0f;            // scene time: scrolls the density textures
-    HeightFogDesc height_fog;       // the analytic height fog (disabled: none)
+    std::uint32_t jitter_index = 0;  // the froxel jitter sequence
+    float time_s = 0.0f;             // scene time: scrolls the density textures
+    HeightFogDesc height_fog;        // the analytic height fog (disabled: none)
     glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};  // the ambient without an atmosphere
-    const shd::SkyConstants* sky = nullptr;  // directional lights, cascades (sky_pass.h)
+    const shd::SkyConstants* sky = nullptr;            // directional lights, cascades (sky_pass.h)
     atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
 };
 
@@ -109,8 +110,8 @@ public:
     // Throws brume::Error on settings or a size it cannot serve. The media come with each
     // frame (FroxelFrame) and through set_fog_volumes / set_point_lights; their uploads go
     // through `ring`'s staging memory in the frame's command buffer.
-    FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::uint32_t width, std::uint32_t height,
-                 const FroxelSettings& settings);
+    FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::uint32_t width,
+                 std::uint32_t height, const FroxelSettings& settings);
 
     // Replaces the injected fog volumes from the next recorded frame on (a VFX system's
     // per-frame list). Validated first (nothing changes on error): at most
@@ -124,7 +125,8 @@ public:
     // and radiance as history pairs), in-scatter, integrate, apply. brute_force_steps > 0:
     // instead, the same media ray marched per pixel in that many steps
     // (froxel/brute_force_march.comp), the benchmarks' yardstick, with no history.
-    void declare(core::FrameGraph& graph, const FroxelGraphInputs& inputs, std::uint32_t brute_force_steps = 0);
+    void declare(core::FrameGraph& graph, const FroxelGraphInputs& inputs,
+                 std::uint32_t brute_force_steps = 0);
     // This frame's constants and uploads, recorded before the graph's passes run (after
     // FrameGraph::begin_frame, so that the history's validity is this frame's).
     void prepare(gpu::Recorder& rec, const FroxelFrame& frame);
@@ -162,7 +164,7 @@ private:
     glm::uvec3 grid_;
     std::vector<shd::GpuFogVolume> volumes_;
     std::vector<shd::GpuFogVolume> frame_volumes_;  // this frame's (culling, scroll), reused
-    FogVolumeBins bins_;                             // this frame's culling, reused
+    FogVolumeBins bins_;                            // this frame's culling, reused
     // Per volume: its density texture's offset and scroll (uvw_offset = offset + scroll t).
     std::vector<std::pair<glm::vec3, glm::vec3>> density_motion_;
     // The density textures' texels, 4 to a word, uploaded when the set of textures changes.

@@ -6,7 +6,8 @@ namespace brume::froxel {
 
 // The directional lights through the phase function plus the populate radiance, over the
 // RGB extinction, with the atmosphere's air when there is one (froxel/in_scatter*.comp).
-void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r, atmosphere::AtmosphereLuts* atmosphere) {
+void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
+                            atmosphere::AtmosphereLuts* atmosphere) {
     gpu::ScopedPass pass(rec, "froxel in-scatter");
     std::array<gpu::Bind, 11> binds = {{{"froxel", &r.constants},
                                         {"sky", &r.sky},
@@ -26,7 +27,8 @@ void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r, atmosphe
         binds[count++] = {"sky_irradiance_lut", &luts.sky_irradiance};
     }
     auto& p = rec.context().pipeline(shader);
-    rec.dispatch(p, std::span<const gpu::Bind>(binds.data(), count), nullptr, 0, p.groups_for(r.grid));
+    rec.dispatch(p, std::span<const gpu::Bind>(binds.data(), count), nullptr, 0,
+                 p.groups_for(r.grid));
 }
 
 }  // namespace brume::froxel

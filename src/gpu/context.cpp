@@ -34,11 +34,16 @@ bool env_flag(const char* name) {
 
 std::string type_name(VkPhysicalDeviceType type) {
     switch (type) {
-        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete";
-        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated";
-        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual";
-        case VK_PHYSICAL_DEVICE_TYPE_CPU: return "cpu";
-        default: return "other";
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return "discrete";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return "integrated";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return "virtual";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return "cpu";
+        default:
+            return "other";
     }
 }
 
@@ -90,7 +95,8 @@ std::uint32_t compute_queue_family(VkPhysicalDevice device) {
 }
 
 DeviceInfo describe(VkPhysicalDevice device, std::uint32_t index) {
-    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceSubgroupProperties subgroup{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
     VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     props.pNext = &subgroup;
     vkGetPhysicalDeviceProperties2(device, &props);
@@ -124,8 +130,7 @@ DeviceInfo describe(VkPhysicalDevice device, std::uint32_t index) {
     info.timestamp_period_ns = props.properties.limits.timestampPeriod;
     info.max_image_dimension_2d = props.properties.limits.maxImageDimension2D;
     info.max_image_dimension_3d = props.properties.limits.maxImageDimension3D;
-    info.max_compute_workgroup_invocations =
-        props.properties.limits.maxComputeWorkGroupInvocations;
+    info.max_compute_workgroup_invocations = props.properties.limits.maxComputeWorkGroupInvocations;
     info.max_push_constants_size = props.properties.limits.maxPushConstantsSize;
     info.subgroup_size = subgroup.subgroupSize;
     for (std::uint32_t i = 0; i < mem.memoryHeapCount; ++i)
@@ -238,8 +243,8 @@ std::string device_list(const std::vector<DeviceInfo>& infos) {
 
 std::uint32_t choose_device(const std::vector<DeviceInfo>& infos, std::string selector) {
     if (infos.empty())
-        throw Error(fmt::format("no Vulkan device found ({}); {}", installed_drivers(),
-                                k_install_hint));
+        throw Error(
+            fmt::format("no Vulkan device found ({}); {}", installed_drivers(), k_install_hint));
     if (!selector.empty()) {
         const bool numeric = std::all_of(selector.begin(), selector.end(),
                                          [](unsigned char c) { return std::isdigit(c); });
@@ -248,8 +253,8 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& infos, std::string se
                                        : lower(d.name).find(lower(selector)) != std::string::npos;
             if (!match) continue;
             if (!d.suitable)
-                throw Error(fmt::format("device '{}' was asked for but {}", d.name,
-                                        d.unsuitable_reason));
+                throw Error(
+                    fmt::format("device '{}' was asked for but {}", d.name, d.unsuitable_reason));
             return d.index;
         }
         throw Error(fmt::format("no Vulkan device matches '{}'; devices found:{}", selector,
@@ -270,8 +275,9 @@ void finish_setup(ContextState& s) {
     s.cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
         vkGetDeviceProcAddr(s.device, "vkCmdPushDescriptorSetKHR"));
     if (!s.cmd_push_descriptor_set)
-        throw Error("the Vulkan device was created without VK_KHR_push_descriptor, which Brume "
-                    "needs (see brume::gpu::required_device_extensions())");
+        throw Error(
+            "the Vulkan device was created without VK_KHR_push_descriptor, which Brume "
+            "needs (see brume::gpu::required_device_extensions())");
 
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -417,8 +423,9 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options) {
 
 std::unique_ptr<Context> Context::adopt(const HostDevice& host) {
     if (!host.instance || !host.physical_device || !host.device || !host.queue)
-        throw Error("Context::adopt: the host's instance, physical device, device and queue "
-                    "must all be set");
+        throw Error(
+            "Context::adopt: the host's instance, physical device, device and queue "
+            "must all be set");
     std::unique_ptr<Context> ctx(new Context());
     ContextState& s = *ctx->state_;
     s.instance = host.instance;
@@ -456,16 +463,36 @@ Context::~Context() {
     if (s.owns_instance) vkDestroyInstance(s.instance, nullptr);
 }
 
-VkInstance Context::instance() const { return state_->instance; }
-VkPhysicalDevice Context::physical_device() const { return state_->physical_device; }
-VkDevice Context::device() const { return state_->device; }
-VkQueue Context::queue() const { return state_->queue; }
-std::uint32_t Context::queue_family() const { return state_->queue_family; }
-const DeviceInfo& Context::info() const { return state_->info; }
-bool Context::owns_device() const { return state_->owns_device; }
-bool Context::validation_enabled() const { return state_->validation; }
-VkSampler Context::linear_clamp_sampler() const { return state_->linear_clamp; }
-VkSampler Context::nearest_clamp_sampler() const { return state_->nearest_clamp; }
+VkInstance Context::instance() const {
+    return state_->instance;
+}
+VkPhysicalDevice Context::physical_device() const {
+    return state_->physical_device;
+}
+VkDevice Context::device() const {
+    return state_->device;
+}
+VkQueue Context::queue() const {
+    return state_->queue;
+}
+std::uint32_t Context::queue_family() const {
+    return state_->queue_family;
+}
+const DeviceInfo& Context::info() const {
+    return state_->info;
+}
+bool Context::owns_device() const {
+    return state_->owns_device;
+}
+bool Context::validation_enabled() const {
+    return state_->validation;
+}
+VkSampler Context::linear_clamp_sampler() const {
+    return state_->linear_clamp;
+}
+VkSampler Context::nearest_clamp_sampler() const {
+    return state_->nearest_clamp;
+}
 
 std::vector<std::string> Context::take_validation_messages() {
     std::lock_guard lock(state_->message_mutex);
@@ -476,7 +503,8 @@ std::vector<ResourceRecord> Context::memory_report() const {
     std::lock_guard lock(state_->resource_mutex);
     std::vector<ResourceRecord> out;
     for (const auto& [handle, record] : state_->resources) out.push_back(record);
-    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.bytes > b.bytes; });
+    std::sort(out.begin(), out.end(),
+              [](const auto& a, const auto& b) { return a.bytes > b.bytes; });
     return out;
 }
 

@@ -85,7 +85,8 @@ struct Module {
     std::map<std::uint32_t, Type> types;
     std::map<std::uint32_t, std::uint32_t> constants;  // 32-bit integer constants
     std::map<std::uint32_t, std::string> names;
-    std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>> decorations;  // id -> deco -> value
+    std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>>
+        decorations;  // id -> deco -> value
     std::map<std::uint32_t, std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>>>
         member_decorations;  // struct -> member -> deco -> value
     struct Variable {
@@ -119,7 +120,9 @@ Module parse(std::span<const std::uint32_t> words, const std::string& name) {
             throw Error(fmt::format("shader '{}': truncated SPIR-V", name));
         std::span<const std::uint32_t> w = words.subspan(i + 1, count - 1);
         switch (op) {
-            case OpName: m.names[w[0]] = literal_string(w.subspan(1)); break;
+            case OpName:
+                m.names[w[0]] = literal_string(w.subspan(1));
+                break;
             case OpExecutionMode:
                 if (w[1] == k_execution_mode_local_size) m.local_size = {w[2], w[3], w[4]};
                 break;
@@ -138,12 +141,17 @@ Module parse(std::span<const std::uint32_t> words, const std::string& name) {
             case OpConstant:
                 if (w.size() >= 3) m.constants[w[1]] = w[2];
                 break;
-            case OpVariable: m.variables.push_back({w[1], w[0], w[2]}); break;
-            case OpDecorate: m.decorations[w[0]][w[1]] = w.size() > 2 ? w[2] : 1u; break;
+            case OpVariable:
+                m.variables.push_back({w[1], w[0], w[2]});
+                break;
+            case OpDecorate:
+                m.decorations[w[0]][w[1]] = w.size() > 2 ? w[2] : 1u;
+                break;
             case OpMemberDecorate:
                 m.member_decorations[w[0]][w[1]][w[2]] = w.size() > 3 ? w[3] : 1u;
                 break;
-            default: break;
+            default:
+                break;
         }
         i += count;
     }
@@ -159,11 +167,13 @@ std::uint32_t type_bytes(const Module& m, std::uint32_t id, std::uint32_t matrix
     const Type& t = m.types.at(id);
     switch (t.op) {
         case OpTypeInt:
-        case OpTypeFloat: return t.operands[0] / 8;
-        case OpTypeVector: return t.operands[1] * type_bytes(m, t.operands[0], 0);
+        case OpTypeFloat:
+            return t.operands[0] / 8;
+        case OpTypeVector:
+            return t.operands[1] * type_bytes(m, t.operands[0], 0);
         case OpTypeMatrix:
-            return t.operands[1] * (matrix_stride ? matrix_stride
-                                                  : type_bytes(m, t.operands[0], 0));
+            return t.operands[1] *
+                   (matrix_stride ? matrix_stride : type_bytes(m, t.operands[0], 0));
         case OpTypeArray: {
             auto deco = m.decorations.find(id);
             std::uint32_t stride = deco != m.decorations.end() && deco->second.count(ArrayStride)
@@ -185,7 +195,8 @@ std::uint32_t type_bytes(const Module& m, std::uint32_t id, std::uint32_t matrix
             }
             return size;
         }
-        default: return 0;
+        default:
+            return 0;
     }
 }
 
@@ -231,16 +242,18 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
         if (var_name.empty() && t->op == OpTypeStruct && m.names.count(type_id))
             var_name = snake_case(m.names.at(type_id));
         if (var_name.empty())
-            throw Error(fmt::format("shader '{}': binding {} has no name (SPIR-V without OpName; "
-                                    "compile with glslc -g)",
-                                    name, decos->at(Binding)));
+            throw Error(
+                fmt::format("shader '{}': binding {} has no name (SPIR-V without OpName; "
+                            "compile with glslc -g)",
+                            name, decos->at(Binding)));
         if (has(decos, DescriptorSet) && decos->at(DescriptorSet) != 0)
             throw Error(fmt::format("shader '{}': '{}' uses descriptor set {}, Brume uses set 0",
                                     name, var_name, decos->at(DescriptorSet)));
         if (t->op == OpTypeRuntimeArray)
-            throw Error(fmt::format("shader '{}': '{}' is an array of resources without a size, which "
-                                    "Brume does not bind (give it one)",
-                                    name, var_name));
+            throw Error(
+                fmt::format("shader '{}': '{}' is an array of resources without a size, which "
+                            "Brume does not bind (give it one)",
+                            name, var_name));
         BindingInfo b;
         if (t->op == OpTypeArray) {
             // A descriptor array: its element type is the resource, its length the count.
@@ -255,9 +268,10 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
             b.writes = false;
         } else if (t->op == OpTypeImage) {
             if (t->operands[5] != 2)
-                throw Error(fmt::format("shader '{}': '{}': separate images/samplers are not "
-                                        "supported, use sampler2D/3D or image2D/3D",
-                                        name, var_name));
+                throw Error(
+                    fmt::format("shader '{}': '{}': separate images/samplers are not "
+                                "supported, use sampler2D/3D or image2D/3D",
+                                name, var_name));
             b.kind = BindingKind::storage_image;
             b.reads = !has(decos, NonReadable);
             b.writes = !has(decos, NonWritable);
@@ -295,20 +309,24 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
     for (std::size_t i = 0; i < r.bindings.size(); ++i)
         for (std::size_t j = i + 1; j < r.bindings.size(); ++j)
             if (r.bindings[i].name == r.bindings[j].name)
-                throw Error(fmt::format("shader '{}': bindings {} and {} are both named '{}'; "
-                                        "dispatches bind by name, so rename one",
-                                        name, r.bindings[i].binding, r.bindings[j].binding,
-                                        r.bindings[i].name));
+                throw Error(fmt::format(
+                    "shader '{}': bindings {} and {} are both named '{}'; "
+                    "dispatches bind by name, so rename one",
+                    name, r.bindings[i].binding, r.bindings[j].binding, r.bindings[i].name));
     return r;
 }
 
 namespace {
 VkDescriptorType descriptor_type(BindingKind kind) {
     switch (kind) {
-        case BindingKind::storage_image: return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-        case BindingKind::sampled_image: return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        case BindingKind::storage_buffer: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        case BindingKind::uniform_buffer: return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        case BindingKind::storage_image:
+            return VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        case BindingKind::sampled_image:
+            return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        case BindingKind::storage_buffer:
+            return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        case BindingKind::uniform_buffer:
+            return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     }
     return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 }
@@ -319,14 +337,15 @@ Pipeline::Pipeline(ContextState& state, const std::string& name) : state_(state)
     if (words.empty()) throw Error(fmt::format("no embedded shader named '{}'", name));
     reflection_ = reflect_spirv(words, name);
     if (reflection_.push_constant_bytes > 128)
-        throw Error(fmt::format("shader '{}': {} bytes of push constants, more than the 128 "
-                                "every Vulkan device guarantees",
-                                name, reflection_.push_constant_bytes));
+        throw Error(
+            fmt::format("shader '{}': {} bytes of push constants, more than the 128 "
+                        "every Vulkan device guarantees",
+                        name, reflection_.push_constant_bytes));
 
     std::vector<VkDescriptorSetLayoutBinding> bindings;
     for (const auto& b : reflection_.bindings) {
-        bindings.push_back({b.binding, descriptor_type(b.kind), b.count, VK_SHADER_STAGE_COMPUTE_BIT,
-                            nullptr});
+        bindings.push_back(
+            {b.binding, descriptor_type(b.kind), b.count, VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     }
     VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     set_info.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;

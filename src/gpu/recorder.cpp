@@ -22,7 +22,9 @@ GpuTimer::GpuTimer(Context& context, std::uint32_t max_passes)
     reset();
 }
 
-GpuTimer::~GpuTimer() { vkDestroyQueryPool(context_.device(), pool_, nullptr); }
+GpuTimer::~GpuTimer() {
+    vkDestroyQueryPool(context_.device(), pool_, nullptr);
+}
 
 void GpuTimer::reset() {
     vkResetQueryPool(context_.device(), pool_, 0, 2 * max_passes_);
@@ -46,11 +48,10 @@ std::vector<PassTime> GpuTimer::results() const {
     std::vector<PassTime> out;
     if (names_.empty()) return out;
     std::vector<std::uint64_t> ticks(2 * names_.size());
-    check_vk(vkGetQueryPoolResults(context_.device(), pool_, 0,
-                                   static_cast<std::uint32_t>(ticks.size()),
-                                   ticks.size() * sizeof(std::uint64_t), ticks.data(),
-                                   sizeof(std::uint64_t),
-                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+    check_vk(vkGetQueryPoolResults(
+                 context_.device(), pool_, 0, static_cast<std::uint32_t>(ticks.size()),
+                 ticks.size() * sizeof(std::uint64_t), ticks.data(), sizeof(std::uint64_t),
+                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
              "vkGetQueryPoolResults");
     const double ns_per_tick = context_.info().timestamp_period_ns;
     for (std::size_t i = 0; i < names_.size(); ++i) {
@@ -102,8 +103,9 @@ Hazard hazard(const AccessState& st, VkPipelineStageFlags2 stage, bool write, bo
 }
 
 bool same_state(const AccessState& a, const AccessState& b) {
-    return a.layout == b.layout && a.write_stages == b.write_stages && a.write_access == b.write_access &&
-           a.visible_stages == b.visible_stages && a.read_stages == b.read_stages;
+    return a.layout == b.layout && a.write_stages == b.write_stages &&
+           a.write_access == b.write_access && a.visible_stages == b.visible_stages &&
+           a.read_stages == b.read_stages;
 }
 
 void advance(AccessState& st, VkPipelineStageFlags2 stage, VkAccessFlags2 access, bool write,
@@ -165,8 +167,8 @@ void Recorder::use_image(Image& image, VkPipelineStageFlags2 stage, VkAccessFlag
     for (std::uint32_t m = r.base_mip; m < r.base_mip + r.mip_count; ++m)
         for (std::uint32_t l = r.base_layer; l < r.base_layer + r.layer_count; ++l) {
             const bool whole = uniform && m == r.base_mip && l == r.base_layer;
-            use(image.state(m, l), uniform ? r.base_mip : m, uniform ? r.mip_count : 1, uniform ? r.base_layer : l,
-                uniform ? r.layer_count : 1, !uniform || whole);
+            use(image.state(m, l), uniform ? r.base_mip : m, uniform ? r.mip_count : 1,
+                uniform ? r.base_layer : l, uniform ? r.layer_count : 1, !uniform || whole);
         }
 }
 
@@ -204,10 +206,14 @@ void Recorder::flush_barriers() {
 namespace {
 const char* kind_name(BindingKind kind) {
     switch (kind) {
-        case BindingKind::storage_image: return "storage image";
-        case BindingKind::sampled_image: return "sampled image";
-        case BindingKind::storage_buffer: return "storage buffer";
-        case BindingKind::uniform_buffer: return "uniform buffer";
+        case BindingKind::storage_image:
+            return "storage image";
+        case BindingKind::sampled_image:
+            return "sampled image";
+        case BindingKind::storage_buffer:
+            return "storage buffer";
+        case BindingKind::uniform_buffer:
+            return "uniform buffer";
     }
     return "resource";
 }
@@ -223,14 +229,16 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
                         std::uint32_t push_bytes, glm::uvec3 groups) {
     const auto& refl = pipeline.reflection();
     if (push_bytes != refl.push_constant_bytes)
-        throw Error(fmt::format("pass '{}': {} bytes of push constants given, the shader "
-                                "declares {}",
-                                pipeline.name(), push_bytes, refl.push_constant_bytes));
+        throw Error(
+            fmt::format("pass '{}': {} bytes of push constants given, the shader "
+                        "declares {}",
+                        pipeline.name(), push_bytes, refl.push_constant_bytes));
 
     // Fixed storage: recording a dispatch allocates nothing.
     constexpr std::size_t k_max_bindings = 32;
     if (refl.bindings.size() > k_max_bindings)
-        throw Error(fmt::format("pass '{}': more than {} bindings", pipeline.name(), k_max_bindings));
+        throw Error(
+            fmt::format("pass '{}': more than {} bindings", pipeline.name(), k_max_bindings));
     // Every name is resolved and checked before anything is recorded, so a refused dispatch
     // leaves no barrier or resource state behind. bound[i] binds refl.bindings[i].
     std::array<const Bind*, k_max_bindings> bound{};
@@ -242,22 +250,25 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
                                     pipeline.name(), b.name, declared_names(refl)));
         const BindingInfo& info = refl.bindings[index];
         if (bound[index])
-            throw Error(fmt::format("pass '{}': binding '{}' is bound twice", pipeline.name(),
-                                    info.name));
-        const bool wants_image = info.kind == BindingKind::storage_image ||
-                                 info.kind == BindingKind::sampled_image;
+            throw Error(
+                fmt::format("pass '{}': binding '{}' is bound twice", pipeline.name(), info.name));
+        const bool wants_image =
+            info.kind == BindingKind::storage_image || info.kind == BindingKind::sampled_image;
         const bool array = !b.images.empty();
         if (array || info.count > 1) {
             if (!wants_image)
-                throw Error(fmt::format("pass '{}': binding '{}' is an array of buffers, which Brume does not bind",
-                                        pipeline.name(), info.name));
+                throw Error(fmt::format(
+                    "pass '{}': binding '{}' is an array of buffers, which Brume does not bind",
+                    pipeline.name(), info.name));
             if (b.images.size() != info.count || b.image || b.buffer)
-                throw Error(fmt::format("pass '{}': binding '{}' is an array of {} images; {} given", pipeline.name(),
-                                        info.name, info.count,
-                                        array ? fmt::format("{}", b.images.size()) : std::string("one resource")));
+                throw Error(fmt::format(
+                    "pass '{}': binding '{}' is an array of {} images; {} given", pipeline.name(),
+                    info.name, info.count,
+                    array ? fmt::format("{}", b.images.size()) : std::string("one resource")));
             for (std::size_t e = 0; e < b.images.size(); ++e)
                 if (!b.images[e])
-                    throw Error(fmt::format("pass '{}': binding '{}': element {} is null", pipeline.name(), info.name, e));
+                    throw Error(fmt::format("pass '{}': binding '{}': element {} is null",
+                                            pipeline.name(), info.name, e));
             bound[index] = &b;
             continue;
         }
@@ -273,8 +284,9 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
         }
         if (b.image && info.kind == BindingKind::storage_image &&
             b.image->resolve(b.range).mip_count != 1)
-            throw Error(fmt::format("pass '{}': storage image '{}' ('{}') must bind one mip level of its {}",
-                                    pipeline.name(), info.name, b.image->desc().name, b.image->desc().mips));
+            throw Error(fmt::format(
+                "pass '{}': storage image '{}' ('{}') must bind one mip level of its {}",
+                pipeline.name(), info.name, b.image->desc().name, b.image->desc().mips));
         if (b.image) b.image->resolve(b.range);  // a range outside the image is refused here
         bound[index] = &b;
     }
@@ -292,7 +304,8 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
     std::size_t descriptors = 0;
     for (const BindingInfo& info : refl.bindings) descriptors += info.count;
     if (descriptors > k_max_bindings)
-        throw Error(fmt::format("pass '{}': {} descriptors, more than {}", pipeline.name(), descriptors, k_max_bindings));
+        throw Error(fmt::format("pass '{}': {} descriptors, more than {}", pipeline.name(),
+                                descriptors, k_max_bindings));
     constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     for (std::size_t i = 0; i < refl.bindings.size(); ++i) {
         const BindingInfo* info = &refl.bindings[i];
@@ -310,19 +323,24 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
                 const VkImageLayout layout =
                     storage ? VK_IMAGE_LAYOUT_GENERAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
                 const VkSampler sampler =
-                    storage ? VK_NULL_HANDLE : (b.sampler ? b.sampler : context_.linear_clamp_sampler());
-                w.descriptorType =
-                    storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+                    storage ? VK_NULL_HANDLE
+                            : (b.sampler ? b.sampler : context_.linear_clamp_sampler());
+                w.descriptorType = storage ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
+                                           : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
                 w.pImageInfo = &image_infos[image_slot];
                 w.descriptorCount = info->count;
                 for (std::uint32_t e = 0; e < info->count; ++e) {
                     Image& image = b.images.empty() ? *b.image : *b.images[e];
                     const Subresources range = b.images.empty() ? b.range : Subresources{};
-                    if (storage) use_image(image, cs, access, info->writes, layout, range);
-                    else use_image(image, cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, false, layout, range);
-                    image_infos[image_slot++] = {sampler, b.images.empty() && b.ranged ? image.view(range, b.as_2d)
-                                                                                      : image.view(),
-                                                 layout};
+                    if (storage)
+                        use_image(image, cs, access, info->writes, layout, range);
+                    else
+                        use_image(image, cs, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, false, layout,
+                                  range);
+                    image_infos[image_slot++] = {
+                        sampler,
+                        b.images.empty() && b.ranged ? image.view(range, b.as_2d) : image.view(),
+                        layout};
                 }
                 break;
             }
@@ -345,8 +363,8 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
     flush_barriers();
     vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
     context_.state().cmd_push_descriptor_set(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE,
-                                             pipeline.layout(), 0,
-                                             static_cast<std::uint32_t>(slot), writes.data());
+                                             pipeline.layout(), 0, static_cast<std::uint32_t>(slot),
+                                             writes.data());
     if (push_bytes)
         vkCmdPushConstants(cmd_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes,
                            push);
@@ -355,9 +373,10 @@ void Recorder::dispatch(Pipeline& pipeline, std::span<const Bind> binds, const v
 
 void Recorder::update_buffer(Buffer& buffer, const void* data, std::uint32_t bytes) {
     if (bytes > 65536 || bytes % 4 != 0 || bytes > buffer.size())
-        throw Error(fmt::format("update of buffer '{}': {} bytes (must be a multiple of 4, at "
-                                "most 65536 and the buffer's size)",
-                                buffer.name(), bytes));
+        throw Error(
+            fmt::format("update of buffer '{}': {} bytes (must be a multiple of 4, at "
+                        "most 65536 and the buffer's size)",
+                        buffer.name(), bytes));
     use_buffer(buffer, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true);
     flush_barriers();
     vkCmdUpdateBuffer(cmd_, buffer.handle(), 0, bytes, data);

@@ -30,15 +30,20 @@ struct Bind {
         : name(binding_name), image(bound_image), sampler(image_sampler) {}
     // Only `range` of the image (a mip level of a chain, a layer of an array): its view,
     // and barriers scoped to it. as_2d: a single layer of an array as a 2D image.
-    Bind(std::string_view binding_name, Image* bound_image, Subresources image_range, bool as_2d_view = false,
-         VkSampler image_sampler = VK_NULL_HANDLE)
-        : name(binding_name), image(bound_image), sampler(image_sampler), range(image_range),
-          ranged(true), as_2d(as_2d_view) {}
+    Bind(std::string_view binding_name, Image* bound_image, Subresources image_range,
+         bool as_2d_view = false, VkSampler image_sampler = VK_NULL_HANDLE)
+        : name(binding_name),
+          image(bound_image),
+          sampler(image_sampler),
+          range(image_range),
+          ranged(true),
+          as_2d(as_2d_view) {}
     Bind(std::string_view binding_name, Buffer* bound_buffer)
         : name(binding_name), buffer(bound_buffer) {}
     // A descriptor array (`uniform sampler2D textures[4]`): one image per element, in order;
     // the span must outlive the dispatch call.
-    Bind(std::string_view binding_name, std::span<Image* const> bound_images, VkSampler image_sampler = VK_NULL_HANDLE)
+    Bind(std::string_view binding_name, std::span<Image* const> bound_images,
+         VkSampler image_sampler = VK_NULL_HANDLE)
         : name(binding_name), images(bound_images), sampler(image_sampler) {}
 
     std::string_view name;  // must outlive the dispatch call (a literal, in practice)

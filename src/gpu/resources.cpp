@@ -16,12 +16,14 @@ namespace {
 std::uint32_t format_bytes(VkFormat format) {
     switch (format) {
         case VK_FORMAT_R8_UNORM:
-        case VK_FORMAT_R8_UINT: return 1;
+        case VK_FORMAT_R8_UINT:
+            return 1;
         case VK_FORMAT_R16_SFLOAT:
         case VK_FORMAT_R16_UNORM:
         case VK_FORMAT_R16_UINT:
         case VK_FORMAT_R8G8_UNORM:
-        case VK_FORMAT_D16_UNORM: return 2;
+        case VK_FORMAT_D16_UNORM:
+            return 2;
         case VK_FORMAT_R32_SFLOAT:
         case VK_FORMAT_D32_SFLOAT:
         case VK_FORMAT_R32_UINT:
@@ -31,19 +33,26 @@ std::uint32_t format_bytes(VkFormat format) {
         case VK_FORMAT_R8G8B8A8_UNORM:
         case VK_FORMAT_R8G8B8A8_SRGB:
         case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
-        case VK_FORMAT_A2B10G10R10_UNORM_PACK32: return 4;
+        case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+            return 4;
         case VK_FORMAT_R16G16B16A16_SFLOAT:
-        case VK_FORMAT_R32G32_SFLOAT: return 8;
-        case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
-        default: return 0;
+        case VK_FORMAT_R32G32_SFLOAT:
+            return 8;
+        case VK_FORMAT_R32G32B32A32_SFLOAT:
+            return 16;
+        default:
+            return 0;
     }
 }
 
 }  // namespace
 
-std::uint32_t Image::texel_bytes() const { return format_bytes(desc_.format); }
+std::uint32_t Image::texel_bytes() const {
+    return format_bytes(desc_.format);
+}
 
-void Image::assume_layout(VkImageLayout layout, VkPipelineStageFlags2 stages, VkAccessFlags2 access) {
+void Image::assume_layout(VkImageLayout layout, VkPipelineStageFlags2 stages,
+                          VkAccessFlags2 access) {
     for (AccessState& st : states_) {
         st = AccessState{};
         st.layout = layout;
@@ -56,34 +65,42 @@ void Image::assume_layout(VkImageLayout layout, VkPipelineStageFlags2 stages, Vk
 
 AccessState& Image::state(std::uint32_t mip, std::uint32_t layer) {
     if (mip >= desc_.mips || layer >= desc_.layers)
-        throw Error(fmt::format("image '{}': no subresource mip {} layer {}", desc_.name, mip, layer));
+        throw Error(
+            fmt::format("image '{}': no subresource mip {} layer {}", desc_.name, mip, layer));
     return states_[std::size_t(mip) * desc_.layers + layer];
 }
 
 Subresources Image::resolve(const Subresources& r) const {
     Subresources out = r;
-    if (out.mip_count == UINT32_MAX && out.base_mip < desc_.mips) out.mip_count = desc_.mips - out.base_mip;
-    if (out.layer_count == UINT32_MAX && out.base_layer < desc_.layers) out.layer_count = desc_.layers - out.base_layer;
-    if (out.mip_count == 0 || out.layer_count == 0 || out.base_mip + std::uint64_t(out.mip_count) > desc_.mips ||
+    if (out.mip_count == UINT32_MAX && out.base_mip < desc_.mips)
+        out.mip_count = desc_.mips - out.base_mip;
+    if (out.layer_count == UINT32_MAX && out.base_layer < desc_.layers)
+        out.layer_count = desc_.layers - out.base_layer;
+    if (out.mip_count == 0 || out.layer_count == 0 ||
+        out.base_mip + std::uint64_t(out.mip_count) > desc_.mips ||
         out.base_layer + std::uint64_t(out.layer_count) > desc_.layers)
-        throw Error(fmt::format("image '{}': mips {}+{} layers {}+{} outside its {} mips and {} layers", desc_.name,
-                                r.base_mip, r.mip_count, r.base_layer, r.layer_count, desc_.mips, desc_.layers));
+        throw Error(fmt::format(
+            "image '{}': mips {}+{} layers {}+{} outside its {} mips and {} layers", desc_.name,
+            r.base_mip, r.mip_count, r.base_layer, r.layer_count, desc_.mips, desc_.layers));
     return out;
 }
 
 VkImageView Image::view(const Subresources& range, bool as_2d) {
     const Subresources r = resolve(range);
-    if (r.base_mip == 0 && r.mip_count == desc_.mips && r.base_layer == 0 && r.layer_count == desc_.layers && !as_2d)
+    if (r.base_mip == 0 && r.mip_count == desc_.mips && r.base_layer == 0 &&
+        r.layer_count == desc_.layers && !as_2d)
         return view_;
     for (const View& v : views_)
-        if (v.as_2d == as_2d && v.range.base_mip == r.base_mip && v.range.mip_count == r.mip_count &&
-            v.range.base_layer == r.base_layer && v.range.layer_count == r.layer_count)
+        if (v.as_2d == as_2d && v.range.base_mip == r.base_mip &&
+            v.range.mip_count == r.mip_count && v.range.base_layer == r.base_layer &&
+            v.range.layer_count == r.layer_count)
             return v.view;
     if (as_2d && r.layer_count != 1)
-        throw Error(fmt::format("image '{}': a 2D view covers one layer, {} asked", desc_.name, r.layer_count));
+        throw Error(fmt::format("image '{}': a 2D view covers one layer, {} asked", desc_.name,
+                                r.layer_count));
     VkImageViewCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     info.image = image_;
-    info.viewType = desc_.kind == ImageKind::image3d ? VK_IMAGE_VIEW_TYPE_3D
+    info.viewType = desc_.kind == ImageKind::image3d                   ? VK_IMAGE_VIEW_TYPE_3D
                     : desc_.kind == ImageKind::image2d_array && !as_2d ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
                                                                        : VK_IMAGE_VIEW_TYPE_2D;
     info.format = desc_.format;
@@ -98,8 +115,10 @@ VkImageView Image::view(const Subresources& range, bool as_2d) {
 VkImageAspectFlags Image::aspect() const {
     switch (desc_.format) {
         case VK_FORMAT_D32_SFLOAT:
-        case VK_FORMAT_D16_UNORM: return VK_IMAGE_ASPECT_DEPTH_BIT;
-        default: return VK_IMAGE_ASPECT_COLOR_BIT;
+        case VK_FORMAT_D16_UNORM:
+            return VK_IMAGE_ASPECT_DEPTH_BIT;
+        default:
+            return VK_IMAGE_ASPECT_COLOR_BIT;
     }
 }
 
@@ -108,9 +127,8 @@ Image Image::create(Context& context, const ImageDesc& desc) {
     if (desc.width == 0 || desc.height == 0 || desc.depth == 0 || desc.layers == 0)
         throw Error(fmt::format("image '{}': zero extent {}x{}x{}x{}", desc.name, desc.width,
                                 desc.height, desc.depth, desc.layers));
-    const std::uint32_t max_dim = desc.kind == ImageKind::image3d
-                                      ? s.info.max_image_dimension_3d
-                                      : s.info.max_image_dimension_2d;
+    const std::uint32_t max_dim = desc.kind == ImageKind::image3d ? s.info.max_image_dimension_3d
+                                                                  : s.info.max_image_dimension_2d;
     if (desc.width > max_dim || desc.height > max_dim || desc.depth > max_dim)
         throw Error(fmt::format("image '{}': {}x{}x{} exceeds the device limit of {}", desc.name,
                                 desc.width, desc.height, desc.depth, max_dim));
@@ -124,11 +142,13 @@ Image Image::create(Context& context, const ImageDesc& desc) {
     info.format = desc.format;
     info.extent = {desc.width, desc.height, desc.kind == ImageKind::image3d ? desc.depth : 1u};
     std::uint32_t max_mips = 1;
-    for (std::uint32_t m = std::max({desc.width, desc.height, desc.kind == ImageKind::image3d ? desc.depth : 1u}); m > 1; m /= 2)
+    for (std::uint32_t m =
+             std::max({desc.width, desc.height, desc.kind == ImageKind::image3d ? desc.depth : 1u});
+         m > 1; m /= 2)
         ++max_mips;
     if (desc.mips == 0 || desc.mips > max_mips)
-        throw Error(fmt::format("image '{}': {} mip levels, 1 to {} for {}x{}x{}", desc.name, desc.mips, max_mips,
-                                desc.width, desc.height, desc.depth));
+        throw Error(fmt::format("image '{}': {} mip levels, 1 to {} for {}x{}x{}", desc.name,
+                                desc.mips, max_mips, desc.width, desc.height, desc.depth));
     info.mipLevels = desc.mips;
     info.arrayLayers = desc.kind == ImageKind::image2d_array ? desc.layers : 1u;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
@@ -145,14 +165,15 @@ Image Image::create(Context& context, const ImageDesc& desc) {
     VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.allocationSize = req.size;
     alloc.memoryTypeIndex = s.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    check_vk(vkAllocateMemory(s.device, &alloc, nullptr, &img.memory_),
-             fmt::format("vkAllocateMemory for image '{}' ({} bytes)", desc.name, req.size).c_str());
+    check_vk(
+        vkAllocateMemory(s.device, &alloc, nullptr, &img.memory_),
+        fmt::format("vkAllocateMemory for image '{}' ({} bytes)", desc.name, req.size).c_str());
     vkBindImageMemory(s.device, img.image_, img.memory_, 0);
     img.bytes_ = req.size;
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = img.image_;
-    view.viewType = desc.kind == ImageKind::image3d       ? VK_IMAGE_VIEW_TYPE_3D
+    view.viewType = desc.kind == ImageKind::image3d         ? VK_IMAGE_VIEW_TYPE_3D
                     : desc.kind == ImageKind::image2d_array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
                                                             : VK_IMAGE_VIEW_TYPE_2D;
     view.format = desc.format;
@@ -174,10 +195,12 @@ Image Image::adopt(Context& context, VkImage image, VkImageView view, const Imag
     img.desc_ = desc;
     img.owned_ = false;
     if (desc.mips == 0 || desc.layers == 0)
-        throw Error(fmt::format("Image::adopt '{}': mips and layers must be at least 1", desc.name));
+        throw Error(
+            fmt::format("Image::adopt '{}': mips and layers must be at least 1", desc.name));
     // The host may have written it with any stage before handing it over.
     img.states_.assign(std::size_t(desc.mips) * desc.layers, AccessState{});
-    img.assume_layout(current_layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT);
+    img.assume_layout(current_layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                      VK_ACCESS_2_MEMORY_WRITE_BIT);
     return img;
 }
 
@@ -198,9 +221,13 @@ void Image::release() {
     memory_ = VK_NULL_HANDLE;
 }
 
-Image::~Image() { release(); }
+Image::~Image() {
+    release();
+}
 
-Image::Image(Image&& o) noexcept { *this = std::move(o); }
+Image::Image(Image&& o) noexcept {
+    *this = std::move(o);
+}
 
 Image& Image::operator=(Image&& o) noexcept {
     if (this != &o) {
@@ -265,9 +292,13 @@ void Buffer::release() {
     mapped_ = nullptr;
 }
 
-Buffer::~Buffer() { release(); }
+Buffer::~Buffer() {
+    release();
+}
 
-Buffer::Buffer(Buffer&& o) noexcept { *this = std::move(o); }
+Buffer::Buffer(Buffer&& o) noexcept {
+    *this = std::move(o);
+}
 
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
@@ -298,8 +329,8 @@ void upload_image(Context& context, Image& image, std::span<const std::byte> tex
     if (texels.size() != bytes)
         throw Error(fmt::format("upload to image '{}': {} bytes given, {} expected",
                                 image.desc().name, texels.size(), bytes));
-    Buffer staging = Buffer::create(context, image.desc().name + " (staging)", bytes, 0,
-                                    MemoryUse::upload);
+    Buffer staging =
+        Buffer::create(context, image.desc().name + " (staging)", bytes, 0, MemoryUse::upload);
     std::memcpy(staging.mapped(), texels.data(), bytes);
     context.state().immediate([&](VkCommandBuffer cmd) {
         Recorder rec(context, cmd);
@@ -309,8 +340,8 @@ void upload_image(Context& context, Image& image, std::span<const std::byte> tex
 
 std::vector<std::byte> readback_image(Context& context, Image& image) {
     const std::uint64_t bytes = image_bytes(image);
-    Buffer staging = Buffer::create(context, image.desc().name + " (readback)", bytes, 0,
-                                    MemoryUse::readback);
+    Buffer staging =
+        Buffer::create(context, image.desc().name + " (readback)", bytes, 0, MemoryUse::readback);
     context.state().immediate([&](VkCommandBuffer cmd) {
         Recorder rec(context, cmd);
         rec.copy_image_to_buffer(image, staging);
@@ -329,8 +360,8 @@ void upload_buffer(Context& context, Buffer& buffer, std::span<const std::byte> 
         std::memcpy(buffer.mapped(), bytes.data(), bytes.size());
         return;
     }
-    Buffer staging = Buffer::create(context, buffer.name() + " (staging)", bytes.size(), 0,
-                                    MemoryUse::upload);
+    Buffer staging =
+        Buffer::create(context, buffer.name() + " (staging)", bytes.size(), 0, MemoryUse::upload);
     std::memcpy(staging.mapped(), bytes.data(), bytes.size());
     context.state().immediate([&](VkCommandBuffer cmd) {
         Recorder rec(context, cmd);
@@ -339,8 +370,8 @@ void upload_buffer(Context& context, Buffer& buffer, std::span<const std::byte> 
 }
 
 std::vector<std::byte> readback_buffer(Context& context, Buffer& buffer) {
-    Buffer staging =
-        Buffer::create(context, buffer.name() + " (readback)", buffer.size(), 0, MemoryUse::readback);
+    Buffer staging = Buffer::create(context, buffer.name() + " (readback)", buffer.size(), 0,
+                                    MemoryUse::readback);
     context.state().immediate([&](VkCommandBuffer cmd) {
         Recorder rec(context, cmd);
         rec.copy_buffer(buffer, staging, buffer.size());

@@ -26,7 +26,8 @@ std::vector<PassStats> summarize(const std::vector<std::vector<PassTime>>& frame
         s.samples = static_cast<std::uint32_t>(v.size());
         for (double x : v) s.mean_ms += x;
         s.mean_ms /= static_cast<double>(v.size());
-        s.median_ms = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+        s.median_ms =
+            v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
         s.min_ms = v.front();
         out.push_back(s);
     }

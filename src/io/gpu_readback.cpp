@@ -31,18 +31,31 @@ std::vector<float> decode_texels(VkFormat format, const std::vector<std::byte>& 
         }
     };
     switch (format) {
-        case VK_FORMAT_R16G16B16A16_SFLOAT: halfs(4); break;
-        case VK_FORMAT_R16G16_SFLOAT: halfs(2); break;
-        case VK_FORMAT_R16_SFLOAT: halfs(1); break;
-        case VK_FORMAT_R32G32B32A32_SFLOAT: floats(4); break;
-        case VK_FORMAT_R32G32_SFLOAT: floats(2); break;
-        case VK_FORMAT_R32_SFLOAT: floats(1); break;
+        case VK_FORMAT_R16G16B16A16_SFLOAT:
+            halfs(4);
+            break;
+        case VK_FORMAT_R16G16_SFLOAT:
+            halfs(2);
+            break;
+        case VK_FORMAT_R16_SFLOAT:
+            halfs(1);
+            break;
+        case VK_FORMAT_R32G32B32A32_SFLOAT:
+            floats(4);
+            break;
+        case VK_FORMAT_R32G32_SFLOAT:
+            floats(2);
+            break;
+        case VK_FORMAT_R32_SFLOAT:
+            floats(1);
+            break;
         case VK_FORMAT_R8G8B8A8_UNORM:
             for (std::size_t i = 0; i < texel_count * 4; ++i)
                 out[i] = static_cast<float>(std::to_integer<std::uint8_t>(bytes[i])) / 255.0f;
             break;
         default:
-            throw Error(fmt::format("readback: format {} is not decoded", static_cast<int>(format)));
+            throw Error(
+                fmt::format("readback: format {} is not decoded", static_cast<int>(format)));
     }
     return out;
 }
@@ -65,7 +78,8 @@ ImageR32F read_image_channel(gpu::Context& context, gpu::Image& image, int chann
     out.width = rgba.width;
     out.height = rgba.height;
     out.pixels.resize(rgba.pixel_count());
-    for (std::size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = rgba.pixels[i * 4 + channel];
+    for (std::size_t i = 0; i < out.pixels.size(); ++i)
+        out.pixels[i] = rgba.pixels[i * 4 + channel];
     return out;
 }
 

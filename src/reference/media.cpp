@@ -49,8 +49,9 @@ glm::dvec3 Phase::sample(const glm::dvec3& wi, double u1, double u2) const {
         return glm::normalize(glm::dvec3(b1) * (sin_theta * std::cos(phi)) +
                               glm::dvec3(b2) * (sin_theta * std::sin(phi)) + wi * cos_theta);
     }
-    const glm::vec3 wo = shd::dual_hg_sample(glm::vec3(wi), hg.g0, hg.g1, hg.w,
-                                             glm::vec2(static_cast<float>(u1), static_cast<float>(u2)));
+    const glm::vec3 wo =
+        shd::dual_hg_sample(glm::vec3(wi), hg.g0, hg.g1, hg.w,
+                            glm::vec2(static_cast<float>(u1), static_cast<float>(u2)));
     return glm::normalize(glm::dvec3(wo));
 }
 
@@ -118,8 +119,8 @@ DensitySampler sampler_of(const HomogeneousVolume& h) {
     const bool sphere = h.shape == VolumeShape::sphere;
     s.volume.center_shape = glm::vec4(glm::vec3(h.center), sphere ? 1.0f : 0.0f);
     s.volume.extent = glm::vec4(glm::vec3(h.half_extents), float(h.radius));
-    s.volume.orientation = glm::vec4(float(h.orientation.x), float(h.orientation.y), float(h.orientation.z),
-                                     float(h.orientation.w));
+    s.volume.orientation = glm::vec4(float(h.orientation.x), float(h.orientation.y),
+                                     float(h.orientation.z), float(h.orientation.w));
     s.volume.texture = glm::uvec4(h.texture ? h.texture->dims : glm::uvec3(0), 0u);
     s.volume.uvw_scale = glm::vec4(h.uvw_scale, float(h.falloff));
     s.volume.uvw_offset = glm::vec4(h.uvw_offset, 0.0f);
@@ -140,7 +141,8 @@ double HomogeneousVolume::optical_depth(const Ray& ray, double t0, double t1, in
     const double sigma_t = sigma_s[c] + sigma_a[c];
     if (!heterogeneous()) return sigma_t * (in.t1 - in.t0);
     DensitySampler s = sampler_of(*this);
-    const glm::dvec3 size = shape == VolumeShape::sphere ? glm::dvec3(2.0 * radius) : 2.0 * half_extents;
+    const glm::dvec3 size =
+        shape == VolumeShape::sphere ? glm::dvec3(2.0 * radius) : 2.0 * half_extents;
     // A quarter of a texel (and of the falloff's ramp) bounds each Gauss-Legendre piece.
     double h = falloff > 0.0 ? 0.25 * falloff : k_inf;
     if (texture) {
@@ -157,7 +159,8 @@ double HomogeneousVolume::optical_depth(const Ray& ray, double t0, double t1, in
         const double mid = in.t0 + (i + 0.5) * len;
         for (int k = 0; k < 2; ++k)
             for (double sign : {-1.0, 1.0})
-                sum += w[k] * double(s.fog_volume_density(s.volume, glm::vec3(ray.at(mid + sign * 0.5 * len * x[k]))));
+                sum += w[k] * double(s.fog_volume_density(
+                                  s.volume, glm::vec3(ray.at(mid + sign * 0.5 * len * x[k]))));
     }
     return sigma_t * sum * 0.5 * len;
 }
@@ -179,7 +182,9 @@ double HeightFog::extinction_at_height(double y) const {
     return density * std::exp(-falloff * (y - base_height));
 }
 
-Interval HeightFog::clip(const Ray&, double t0, double t1) const { return {t0, t1}; }
+Interval HeightFog::clip(const Ray&, double t0, double t1) const {
+    return {t0, t1};
+}
 
 double HeightFog::distance_to_optical_depth(const Ray& ray, double t0, double tau) const {
     const double sigma0 = extinction_at_height(ray.o.y + ray.d.y * t0);
@@ -239,8 +244,8 @@ namespace {
 // The t where the altitude along the ray crosses each multiple of `step` below `ceiling`,
 // plus the closest approach: between consecutive ones the altitude is monotonic and
 // changes by at most `step`.
-std::vector<double> altitude_breaks(const AtmosphereLayer& l, const Ray& ray, double t0,
-                                    double t1, double step, double ceiling) {
+std::vector<double> altitude_breaks(const AtmosphereLayer& l, const Ray& ray, double t0, double t1,
+                                    double step, double ceiling) {
     std::vector<double> t = {t0, t1};
     const glm::dvec3 oc = ray.o - l.planet_center;
     const double t_closest = -glm::dot(oc, ray.d);
@@ -250,12 +255,15 @@ std::vector<double> altitude_breaks(const AtmosphereLayer& l, const Ray& ray, do
     // Only the multiples of `step` between the piece's lowest and highest altitude can be
     // crossed in it.
     const double h_lo = l.altitude(ray.at(std::clamp(t_closest, t0, t1)));
-    const double h_hi = std::min(ceiling, std::max(l.altitude(ray.at(t0)),
-                                                   std::isfinite(t1) ? l.altitude(ray.at(t1)) : ceiling));
+    const double h_hi = std::min(
+        ceiling,
+        std::max(l.altitude(ray.at(t0)), std::isfinite(t1) ? l.altitude(ray.at(t1)) : ceiling));
     std::vector<double> heights;
-    for (double h = std::max(0.0, std::ceil(h_lo / step)) * step; h <= h_hi; h += step) heights.push_back(h);
+    for (double h = std::max(0.0, std::ceil(h_lo / step)) * step; h <= h_hi; h += step)
+        heights.push_back(h);
     if (l.profile == AtmosphereLayer::Profile::tent)  // the tent's kinks are breaks too
-        for (double h : {l.peak_altitude - l.half_width, l.peak_altitude, l.peak_altitude + l.half_width})
+        for (double h :
+             {l.peak_altitude - l.half_width, l.peak_altitude, l.peak_altitude + l.half_width})
             heights.push_back(h);
     for (double h : heights) {
         const double r = l.bottom_radius + h;
@@ -276,8 +284,9 @@ double layer_step(const AtmosphereLayer& l) {
 double layer_ceiling(const AtmosphereLayer& l) {
     // Above 36 scale heights an exponential layer holds less than e^-36 ~ 2e-16.
     const double top = l.top_radius - l.bottom_radius;
-    return l.profile == AtmosphereLayer::Profile::tent ? std::min(top, l.peak_altitude + l.half_width)
-                                                       : std::min(top, 36.0 * l.scale_height);
+    return l.profile == AtmosphereLayer::Profile::tent
+               ? std::min(top, l.peak_altitude + l.half_width)
+               : std::min(top, 36.0 * l.scale_height);
 }
 
 }  // namespace
@@ -291,7 +300,8 @@ double AtmosphereLayer::column(const Ray& ray, double t0, double t1) const {
                                 0.9602898564975363};
     static const double w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                 0.1012285362903763};
-    const auto breaks = altitude_breaks(*this, ray, in.t0, in.t1, layer_step(*this), layer_ceiling(*this));
+    const auto breaks =
+        altitude_breaks(*this, ray, in.t0, in.t1, layer_step(*this), layer_ceiling(*this));
     double sum = 0.0;
     for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
         const double a = breaks[i], b = breaks[i + 1];
@@ -355,8 +365,10 @@ double upper_hemisphere_share(const Phase& phase, double view_dir_y) {
         const double a = u * dy;
         const double b = std::sqrt(std::max(0.0, 1.0 - u * u)) * s;
         double frac;
-        if (b <= std::abs(a)) frac = a > 0.0 ? 1.0 : (a < 0.0 ? 0.0 : 0.5);
-        else frac = std::acos(std::clamp(-a / b, -1.0, 1.0)) / M_PI;
+        if (b <= std::abs(a))
+            frac = a > 0.0 ? 1.0 : (a < 0.0 ? 0.0 : 0.5);
+        else
+            frac = std::acos(std::clamp(-a / b, -1.0, 1.0)) / M_PI;
         num += w * p * frac;
         den += w * p;
     }
@@ -397,7 +409,9 @@ MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
         HomogeneousVolume h;
         switch (v.shape) {
             case VolumeShape::box:
-            case VolumeShape::sphere: h.shape = v.shape; break;
+            case VolumeShape::sphere:
+                h.shape = v.shape;
+                break;
             default:
                 throw Error(fmt::format("{}: reference renderer: volume shape {} is not supported",
                                         scene.source, static_cast<int>(v.shape)));
@@ -532,8 +546,10 @@ double MediaSet::invert_optical_depth(const Ray& ray, double t0, double t1, int 
         double t = 0.5 * (lo + hi);
         for (int i = 0; i < 100; ++i) {
             const double f = optical_depth(ray, seg.t0, t, c) - target;
-            if (f > 0.0) hi = t;
-            else lo = t;
+            if (f > 0.0)
+                hi = t;
+            else
+                lo = t;
             const double sigma = at(ray.at(t), c).sigma_t();
             double next = sigma > 0.0 ? t - f / sigma : 0.5 * (lo + hi);
             if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket
@@ -562,7 +578,8 @@ std::vector<Segment> MediaSet::segments(const Ray& ray, double t0, double t1, in
             // majorants for delta and ratio tracking.
             const Interval in = l->clip(ray, t0, t1);
             if (!in.empty())
-                for (double t : altitude_breaks(*l, ray, in.t0, in.t1, layer_step(*l), layer_ceiling(*l)))
+                for (double t :
+                     altitude_breaks(*l, ray, in.t0, in.t1, layer_step(*l), layer_ceiling(*l)))
                     cuts.push_back(t);
         } else {
             fog = std::get_if<HeightFog>(&m);

@@ -60,8 +60,8 @@ struct HomogeneousVolume {
     glm::dvec3 sigma_s{0.0}, sigma_a{0.0}, emission{0.0};
     Phase phase;
     std::shared_ptr<const DensityTexture> texture;  // null: uniform
-    glm::vec3 uvw_scale{1.0f}, uvw_offset{0.0f};     // offset + scroll x time
-    double density(const glm::dvec3& p) const;        // 1 without a texture or falloff
+    glm::vec3 uvw_scale{1.0f}, uvw_offset{0.0f};    // offset + scroll x time
+    double density(const glm::dvec3& p) const;      // 1 without a texture or falloff
     bool heterogeneous() const { return texture || falloff > 0.0; }
 
     Interval clip(const Ray& ray, double t0, double t1) const;
@@ -95,7 +95,7 @@ struct HeightFog {
 struct AtmosphereLayer {
     enum class Profile { exponential, tent };
     Profile profile = Profile::exponential;
-    double scale_height = 8000.0;                     // exponential
+    double scale_height = 8000.0;                          // exponential
     double peak_altitude = 25000.0, half_width = 15000.0;  // tent
     glm::dvec3 planet_center{0.0};
     double bottom_radius = 6360000.0, top_radius = 6420000.0;
@@ -103,7 +103,9 @@ struct AtmosphereLayer {
     Phase phase;
 
     double density(double altitude) const;
-    double altitude(const glm::dvec3& p) const { return glm::length(p - planet_center) - bottom_radius; }
+    double altitude(const glm::dvec3& p) const {
+        return glm::length(p - planet_center) - bottom_radius;
+    }
     Interval clip(const Ray& ray, double t0, double t1) const;
     double optical_depth(const Ray& ray, double t0, double t1, int c) const;
     double majorant(const Ray& ray, double t0, double t1, int c) const;
@@ -159,6 +161,8 @@ private:
 double upper_hemisphere_share(const Phase& phase, double view_dir_y);
 
 // The scene's phase description as a reference phase.
-inline Phase hg_phase(const PhaseDesc& d) { return {Phase::Kind::dual_hg, d}; }
+inline Phase hg_phase(const PhaseDesc& d) {
+    return {Phase::Kind::dual_hg, d};
+}
 
 }  // namespace brume::reference

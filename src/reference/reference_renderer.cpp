@@ -144,7 +144,8 @@ public:
     bool unoccluded(const glm::dvec3& p, const glm::dvec3& dir, double dist) {
         if (w_.planet.present && w_.planet.hit({p, dir}) < dist) return false;
         const float t_max = std::isfinite(dist) ? static_cast<float>(dist) : w_.frame.trace.x;
-        const float t = e_.trace_scene(glm::vec3(p), glm::vec3(dir), 0.0f, t_max, w_.frame.counts.w);
+        const float t =
+            e_.trace_scene(glm::vec3(p), glm::vec3(dir), 0.0f, t_max, w_.frame.counts.w);
         return t < 0.0f || t >= t_max;
     }
 
@@ -263,8 +264,9 @@ double single_scattering(const World& w, Tracer& tracer, const Ray& ray, int c, 
         if (surf.hit) {
             const glm::dvec3 x = ray.at(surf.t);
             // The real-time model's ambient: unoccluded sky and ground (host_lighting_body.h).
-            const double ambient = (w.sky[c] * (1.0 + surf.normal.y) +
-                                    w.ground[c] * (1.0 - surf.normal.y)) * 0.5 * M_PI;
+            const double ambient =
+                (w.sky[c] * (1.0 + surf.normal.y) + w.ground[c] * (1.0 - surf.normal.y)) * 0.5 *
+                M_PI;
             L += T_end * (surface_direct(w, tracer, x, surf, c, rng, false) +
                           surf.albedo[c] * M_1_PI * ambient);
         } else {
@@ -278,7 +280,8 @@ glm::dvec3 cosine_sample(const glm::dvec3& n, double u1, double u2) {
     glm::vec3 b1, b2;
     shd::br_orthonormal_basis(glm::vec3(n), b1, b2);
     const double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
-    return glm::normalize(glm::dvec3(b1) * (r * std::cos(phi)) + glm::dvec3(b2) * (r * std::sin(phi)) +
+    return glm::normalize(glm::dvec3(b1) * (r * std::cos(phi)) +
+                          glm::dvec3(b2) * (r * std::sin(phi)) +
                           n * std::sqrt(std::max(0.0, 1.0 - u1)));
 }
 
@@ -349,7 +352,8 @@ double path_trace(const World& w, Tracer& tracer, Ray ray, int c, Rng& rng,
             L += beta * surface_direct(w, tracer, x, surf, c, rng, ratio);
             beta *= surf.albedo[c];  // cosine sampling: f cos / pdf = albedo
             if (beta <= 0.0) break;
-            ray = {x + surf.normal * surf.offset, cosine_sample(surf.normal, rng.uniform(), rng.uniform())};
+            ray = {x + surf.normal * surf.offset,
+                   cosine_sample(surf.normal, rng.uniform(), rng.uniform())};
         } else {
             L += beta * background(w, ray.d, c);
             break;
@@ -422,8 +426,8 @@ Result render(const Scene& scene, const Options& options) {
     if (w.width == 0 || w.height == 0 || w.width > SceneLimits::max_width ||
         w.height > SceneLimits::max_height ||
         std::uint64_t(w.width) * w.height > SceneLimits::max_pixels)
-        throw Error(fmt::format("reference: {}x{} is outside the image size limits", w.width,
-                                w.height));
+        throw Error(
+            fmt::format("reference: {}x{} is outside the image size limits", w.width, w.height));
     const std::size_t pixels = std::size_t(w.width) * w.height;
     std::vector<double> sum(pixels * 3, 0.0), sum2(pixels * 3, 0.0);
     std::vector<std::uint32_t> count(pixels, 0);
@@ -497,7 +501,8 @@ Result render(const Scene& scene, const Options& options) {
             const double var =
                 n > 1 ? std::max(0.0, (sum2[i * 3 + c] - n * mean * mean) / (n - 1.0)) : 0.0;
             result.radiance.pixels[i * 4 + c] = static_cast<float>(mean);
-            result.standard_error.pixels[i * 4 + c] = static_cast<float>(n > 1 ? std::sqrt(var / n) : 0.0);
+            result.standard_error.pixels[i * 4 + c] =
+                static_cast<float>(n > 1 ? std::sqrt(var / n) : 0.0);
         }
     }
     result.seconds = elapsed();

@@ -61,7 +61,7 @@ struct Result {
     std::uint32_t spp_done = 0;
     bool cancelled = false;
     double seconds = 0.0;
-    std::uint64_t paths = 0;          // channel paths traced
+    std::uint64_t paths = 0;            // channel paths traced
     std::uint64_t truncated_paths = 0;  // multiple: cut at max_bounces
 };
 

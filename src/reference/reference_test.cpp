@@ -59,7 +59,8 @@ Options opts(Mode mode, std::uint32_t spp) {
 // has no variance here (S / sigma_t is constant), so only float rounding remains (1e-5).
 TEST(ReferenceKnownAnswer, InfiniteMediumUnderAmbientIsAlbedoTimesAmbient) {
     Scene s = known_answer("ka_infinite_medium.json");
-    const glm::vec3 sigma_s = s.media.volumes.at(0).sigma_s, sigma_a = s.media.volumes.at(0).sigma_a;
+    const glm::vec3 sigma_s = s.media.volumes.at(0).sigma_s,
+                    sigma_a = s.media.volumes.at(0).sigma_a;
     // As shipped (sky = ground = 1000), then with a darker ground: the isotropic share of
     // the upper hemisphere is 1/2 (up to the share table's quadrature, 1e-5), so the
     // ambient seen is the mean of the two.
@@ -70,7 +71,8 @@ TEST(ReferenceKnownAnswer, InfiniteMediumUnderAmbientIsAlbedoTimesAmbient) {
             for (int c = 0; c < 3; ++c) {
                 const double albedo = double(sigma_s[c]) / double(sigma_s[c] + sigma_a[c]);
                 const double expected = albedo * 0.5 * (1000.0 + ground);
-                ASSERT_NEAR(r.radiance.pixels[i * 4 + c], expected, 2e-5 * expected) << i << " " << c;
+                ASSERT_NEAR(r.radiance.pixels[i * 4 + c], expected, 2e-5 * expected)
+                    << i << " " << c;
                 ASSERT_LE(r.standard_error.pixels[i * 4 + c], 1e-3 * expected);
             }
     }
@@ -79,14 +81,16 @@ TEST(ReferenceKnownAnswer, InfiniteMediumUnderAmbientIsAlbedoTimesAmbient) {
 // A 10 m slab lit by the sun from straight above, seen from below: along a view ray with
 // vertical component d_y the sun's and the view's transmittance multiply to
 // exp(-sigma_t (10 - s d_y + s)), so
-//   L = sigma_s p(d_y) E e^{-10 sigma_t} (1 - e^{-sigma_t (1 - d_y) 10 / d_y}) / (sigma_t (1 - d_y)).
+//   L = sigma_s p(d_y) E e^{-10 sigma_t} (1 - e^{-sigma_t (1 - d_y) 10 / d_y}) / (sigma_t (1 -
+//   d_y)).
 // Monte Carlo noise only: each pixel may be 5 of its standard errors off (2304 values:
 // ~1e-3 chance of a false alarm with the fixed seed), and the mean relative error over
 // the image, whose noise is ~50x smaller, must be within 5 of its standard errors too.
 TEST(ReferenceKnownAnswer, SunlitSlabSingleScatteringMatchesClosedForm) {
     const Scene s = known_answer("ka_slab_sun.json");
     const auto& slab = s.media.volumes.at(0);
-    const float ss = slab.sigma_s.x, sa = slab.sigma_a.x, g = slab.phase.g0, E = s.sun.illuminance_lux;
+    const float ss = slab.sigma_s.x, sa = slab.sigma_a.x, g = slab.phase.g0,
+                E = s.sun.illuminance_lux;
     ASSERT_EQ(s.camera.position, glm::vec3(0.0f, -1.0f, 0.0f));  // the closed form's set-up
     ASSERT_EQ(s.camera.fov_y_deg, 10.0f);
     Options o = opts(Mode::single, 64);
@@ -101,7 +105,8 @@ TEST(ReferenceKnownAnswer, SunlitSlabSingleScatteringMatchesClosedForm) {
             const double fx = fy * double(r.radiance.width) / r.radiance.height;
             const double ndc_x = (x + 0.5) / r.radiance.width * 2.0 - 1.0;
             const double ndc_y = (y + 0.5) / r.radiance.height * 2.0 - 1.0;
-            const double dy = 1.0 / std::sqrt(1.0 + ndc_x * ndc_x * fx * fx + ndc_y * ndc_y * fy * fy);
+            const double dy =
+                1.0 / std::sqrt(1.0 + ndc_x * ndc_x * fx * fx + ndc_y * ndc_y * fy * fy);
             const double p = shd::hg_phase(float(dy), g);
             const double k = st * (1.0 - dy);
             const double len = 10.0 / dy;
@@ -206,7 +211,8 @@ TEST(ReferenceKnownAnswer, FreeFlightsMatchExactTransmittance) {
     Scene s = empty_scene();
     s.sky_luminance = glm::vec3(1000.0f);
     s.ground_luminance = glm::vec3(1000.0f);
-    s.media.volumes.push_back(box_volume({0, 0, -6}, {3, 3, 2}, glm::vec3(0.0f), glm::vec3(0.15f, 0.3f, 0.05f)));
+    s.media.volumes.push_back(
+        box_volume({0, 0, -6}, {3, 3, 2}, glm::vec3(0.0f), glm::vec3(0.15f, 0.3f, 0.05f)));
     MediumVolume sphere = box_volume({}, {}, glm::vec3(0.0f), glm::vec3(0.2f));
     sphere.shape = VolumeShape::sphere;
     sphere.center = {1.0f, 0.5f, -8.0f};
@@ -267,7 +273,8 @@ TEST(Reference, IsDeterministicAndStopsWhenCancelled) {
     Scene s = empty_scene();
     s.sky_luminance = glm::vec3(100.0f);
     s.sun.illuminance_lux = 1000.0f;
-    s.media.volumes.push_back(box_volume({0, 0, -5}, glm::vec3(3.0f), glm::vec3(0.2f), glm::vec3(0.05f)));
+    s.media.volumes.push_back(
+        box_volume({0, 0, -5}, glm::vec3(3.0f), glm::vec3(0.2f), glm::vec3(0.05f)));
     Options o = opts(Mode::multiple, 3);
     const Result a = render(s, o);
     const Result b = render(s, o);
@@ -314,14 +321,16 @@ TEST(Reference, RefusesWhatItCannotRender) {
 // to 1 by symmetry, isotropic is 1/2, and a strongly forward lobe looking up sees the sky.
 TEST(ReferenceMedia, UpperHemisphereShare) {
     Phase iso;
-    for (double dy : {-1.0, -0.3, 0.0, 0.5, 1.0}) EXPECT_NEAR(upper_hemisphere_share(iso, dy), 0.5, 1e-5);
+    for (double dy : {-1.0, -0.3, 0.0, 0.5, 1.0})
+        EXPECT_NEAR(upper_hemisphere_share(iso, dy), 0.5, 1e-5);
     Phase rayleigh{Phase::Kind::rayleigh, {}};
     for (double dy : {-0.6, 0.0, 0.9})  // symmetric under cos -> -cos, so like isotropic
         EXPECT_NEAR(upper_hemisphere_share(rayleigh, dy), 0.5, 1e-5);
     Phase forward;
     forward.hg.g0 = 0.9f;
     for (double dy : {-0.8, 0.2, 0.7})
-        EXPECT_NEAR(upper_hemisphere_share(forward, dy) + upper_hemisphere_share(forward, -dy), 1.0, 1e-5);
+        EXPECT_NEAR(upper_hemisphere_share(forward, dy) + upper_hemisphere_share(forward, -dy), 1.0,
+                    1e-5);
     EXPECT_GT(upper_hemisphere_share(forward, 1.0), 0.95);
     EXPECT_LT(upper_hemisphere_share(forward, -1.0), 0.05);
 }
@@ -381,7 +390,8 @@ TEST(ReferenceAtmosphere, ZenithOpticalDepthMatchesTheColumnsInClosedForm) {
     const Ray up{{0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};
     for (int c = 0; c < 3; ++c) {
         const double h_r = a.rayleigh_scale_height_m, h_m = a.mie_scale_height_m;
-        const double rayleigh = double(a.rayleigh_scattering[c]) * h_r * -std::expm1(-thickness / h_r);
+        const double rayleigh =
+            double(a.rayleigh_scattering[c]) * h_r * -std::expm1(-thickness / h_r);
         const double mie = double(a.mie_extinction[c]) * h_m * -std::expm1(-thickness / h_m);
         const double ozone = double(a.ozone_absorption[c]) * a.ozone_half_width_m;
         const double expected = rayleigh + mie + ozone;
@@ -396,8 +406,8 @@ TEST(ReferenceAtmosphere, AwkwardObserversAndSunsStayFinite) {
         float sun, altitude;
         bool black;
     };
-    for (const Case& k : {Case{-2.0f, 0.0f, false}, Case{30.0f, 200000.0f, false},
-                          Case{30.0f, -500.0f, true}}) {
+    for (const Case& k :
+         {Case{-2.0f, 0.0f, false}, Case{30.0f, 200000.0f, false}, Case{30.0f, -500.0f, true}}) {
         SCOPED_TRACE(k.altitude);
         const Result r = render(earth_scene(k.sun, k.altitude), opts(Mode::single, 2));
         double sum = 0.0;

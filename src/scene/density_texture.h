@@ -13,7 +13,8 @@ namespace brume::scene {
 // the file and the reason: not a PNG, colour or transparent pixels (one density per
 // texel), a height that does not divide into the slices, a side outside
 // [2, SceneLimits::max_density_texture_side].
-std::shared_ptr<const DensityTexture> load_density_texture(const std::string& path, std::uint32_t slices,
+std::shared_ptr<const DensityTexture> load_density_texture(const std::string& path,
+                                                           std::uint32_t slices,
                                                            const std::string& where);
 
 }  // namespace brume::scene

@@ -35,7 +35,9 @@ using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
 // The message of the brume::Error that f throws (a test failure if none is thrown).
-std::string error_of(const std::function<void()>& f) { return test::error_message_of(f); }
+std::string error_of(const std::function<void()>& f) {
+    return test::error_message_of(f);
+}
 
 std::string parse_error(const std::string& json) {
     return error_of([&] { parse_scene(json, "scene.json", ""); });
@@ -1548,7 +1550,8 @@ TEST(SceneFileVolumes, RotationDensityAndFalloff) {
         (void)parse_scene(both, "<both>", "");
         ADD_FAILURE() << "accepted rotation and rotation_y together";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("/media/volumes/0/rotation_y"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("/media/volumes/0/rotation_y"), std::string::npos)
+            << e.what();
     }
     const std::string negative = R"({"brume_scene": 1, "media": {"volumes": [
         {"shape": "sphere", "center": [0, 1, -5], "radius": 1, "falloff": -1, "scattering": [0.1, 0.1, 0.1]}]}})";
@@ -1556,7 +1559,8 @@ TEST(SceneFileVolumes, RotationDensityAndFalloff) {
         (void)parse_scene(negative, "<negative>", "");
         ADD_FAILURE() << "accepted a negative falloff";
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("/media/volumes/0/falloff"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("/media/volumes/0/falloff"), std::string::npos)
+            << e.what();
     }
 }
 

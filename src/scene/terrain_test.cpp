@@ -26,7 +26,9 @@ using ::testing::StartsWith;
 namespace fs = std::filesystem;
 
 // The message of the brume::Error that f throws (a test failure if none is thrown).
-std::string error_of(const std::function<void()>& f) { return test::error_message_of(f); }
+std::string error_of(const std::function<void()>& f) {
+    return test::error_message_of(f);
+}
 
 // A fresh folder under the system temp dir, removed when the test ends.
 struct TempDir : test::TempDir {

@@ -33,7 +33,8 @@ CliRun run(const std::string& args, const std::string& env = "") {
 }
 
 fs::path temp_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("brume-cli-" + name + "-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("brume-cli-" + name + "-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -52,8 +53,9 @@ TEST(Cli, VersionAndHelp) {
 
 TEST(Cli, RendersTheDefaultSceneWithAovsAndTimings) {
     const fs::path out = temp_dir("render");
-    const CliRun r = run("render --out " + out.string() +
-                      " --width 64 --height 36 --quality low --aov depth,normal,shadow --validation");
+    const CliRun r =
+        run("render --out " + out.string() +
+            " --width 64 --height 36 --quality low --aov depth,normal,shadow --validation");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* f : {"beauty.exr", "beauty.png", "depth.exr", "normal.exr", "shadow.exr",
                           "timing.json", "timing.txt"})
@@ -71,8 +73,9 @@ TEST(Cli, RendersTheDefaultSceneWithAovsAndTimings) {
 // The fog's AOVs: in-scatter, transmittance, slice; refused by name for a scene without fog.
 TEST(Cli, WritesTheFogAovs) {
     const fs::path out = temp_dir("fog-aovs");
-    const CliRun r = run("render " + std::string(BRUME_TEST_SCENES) + "/ka_height_fog.json --out " + out.string() +
-                         " --width 32 --height 18 --aov inscatter,transmittance,slice --validation");
+    const CliRun r = run(
+        "render " + std::string(BRUME_TEST_SCENES) + "/ka_height_fog.json --out " + out.string() +
+        " --width 32 --height 18 --aov inscatter,transmittance,slice --validation");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("froxel populate"), std::string::npos) << r.output;
     const auto t = brume::io::read_exr((out / "transmittance.exr").string());
@@ -88,8 +91,8 @@ TEST(Cli, WritesTheFogAovs) {
         EXPECT_GE(v, 0.0f);
     }
     EXPECT_TRUE(fs::exists(out / "inscatter.exr"));
-    const CliRun bad = run("render " + std::string(BRUME_TEST_SCENES) + "/minimal.json --out " + out.string() +
-                           " --width 8 --height 8 --aov slice");
+    const CliRun bad = run("render " + std::string(BRUME_TEST_SCENES) + "/minimal.json --out " +
+                           out.string() + " --width 8 --height 8 --aov slice");
     EXPECT_EQ(bad.exit_code, 1) << bad.output;
     EXPECT_NE(bad.output.find("no fog"), std::string::npos) << bad.output;
     fs::remove_all(out);
@@ -97,7 +100,8 @@ TEST(Cli, WritesTheFogAovs) {
 
 TEST(Cli, NumbersSequences) {
     const fs::path out = temp_dir("sequence");
-    const CliRun r = run("render --out " + out.string() + " --width 16 --height 16 --quality low --frames 2");
+    const CliRun r =
+        run("render --out " + out.string() + " --width 16 --height 16 --quality low --frames 2");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(fs::exists(out / "beauty.0000.exr"));
     EXPECT_TRUE(fs::exists(out / "beauty.0001.png"));
@@ -128,15 +132,16 @@ TEST(Cli, RefusesBadInput) {
     for (const auto& c : cases) {
         const CliRun r = run(c.args + " --out " + (dir / "out").string());
         // 1: bad input, 2: usage error; anything else (a signal, 70) is a bug.
-        EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2) << c.args << " exit " << r.exit_code
-                                                          << ": " << r.output;
+        EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2)
+            << c.args << " exit " << r.exit_code << ": " << r.output;
         EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
     }
     fs::remove_all(dir);
 }
 
 TEST(Cli, MissingDriverSaysHowToInstallOne) {
-    const CliRun r = run("info", "VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json");
+    const CliRun r =
+        run("info", "VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json");
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.output.find("mesa-vulkan-drivers"), std::string::npos) << r.output;
 }
@@ -156,10 +161,11 @@ namespace {
 TEST(CliReference, WritesTheGroundTruthAndItsNoise) {
     const fs::path out = temp_dir("reference");
     const std::string scene = std::string(BRUME_TEST_SCENES) + "/ka_slab_sun.json";
-    const CliRun r = run("reference " + scene + " --out " + out.string() +
-                         " --spp 4 --width 16 --height 12");
+    const CliRun r =
+        run("reference " + scene + " --out " + out.string() + " --spp 4 --width 16 --height 12");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    for (const char* f : {"reference.exr", "reference_stderr.exr", "reference.png", "reference.json"})
+    for (const char* f :
+         {"reference.exr", "reference_stderr.exr", "reference.png", "reference.json"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
     EXPECT_NE(r.output.find("samples/s per core"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("100.0%"), std::string::npos) << "progress bar: " << r.output;
@@ -181,9 +187,10 @@ TEST(CliReference, WritesTheGroundTruthAndItsNoise) {
     EXPECT_EQ(diff.exit_code, 1) << diff.output;
     EXPECT_NE(diff.output.find("FAIL"), std::string::npos) << diff.output;
     // Different sizes are an error naming both.
-    ASSERT_EQ(run("reference " + scene + " --out " + other.string() + " --spp 1 --width 8 --height 8")
-                  .exit_code,
-              0);
+    ASSERT_EQ(
+        run("reference " + scene + " --out " + other.string() + " --spp 1 --width 8 --height 8")
+            .exit_code,
+        0);
     const CliRun sizes = run("compare " + (other / "reference.exr").string() + " " + exr);
     EXPECT_EQ(sizes.exit_code, 1) << sizes.output;
     EXPECT_NE(sizes.output.find("16"), std::string::npos) << sizes.output;
@@ -213,7 +220,8 @@ TEST(CliReference, InterruptWritesTheImageSoFar) {
     const auto image = brume::io::read_exr((out / "reference.exr").string());
     for (float v : image.pixels) ASSERT_TRUE(std::isfinite(v));
     std::ifstream json(out / "reference.json");
-    const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+    const std::string text((std::istreambuf_iterator<char>(json)),
+                           std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("\"cancelled\": true"), std::string::npos) << text;
     fs::remove_all(out);
 }
@@ -241,13 +249,14 @@ TEST(Cli, WarnsAboutWhatTheRealTimePathLeavesOut) {
     std::ofstream(scene) << R"({"brume_scene": 1, "geometry": {"terrain": null},
         "media": {"volumes": [{"shape": "sphere", "center": [0, 1, -5], "radius": 1,
                                "scattering": [0.5, 0.2, 0.1], "absorption": [0, 0, 0]}]}})";
-    const CliRun r = run("render " + scene.string() + " --out " + out.string() + " --width 8 --height 8");
+    const CliRun r =
+        run("render " + scene.string() + " --out " + out.string() + " --width 8 --height 8");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("warning: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("/media/volumes/0"), std::string::npos) << r.output;
     // A grey one renders as it is: no warning.
-    const CliRun grey = run("render " + std::string(BRUME_TEST_SCENES) + "/ka_slab_sun.json --out " +
-                            out.string() + " --width 8 --height 8");
+    const CliRun grey = run("render " + std::string(BRUME_TEST_SCENES) +
+                            "/ka_slab_sun.json --out " + out.string() + " --width 8 --height 8");
     EXPECT_EQ(grey.exit_code, 0) << grey.output;
     EXPECT_EQ(grey.output.find("warning: "), std::string::npos) << grey.output;
     fs::remove_all(out);

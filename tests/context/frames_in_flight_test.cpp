@@ -29,7 +29,8 @@ std::shared_ptr<const DensityTexture> texture(std::uint32_t side, std::uint32_t 
     auto t = std::make_shared<DensityTexture>();
     t->dims = glm::uvec3(side);
     t->texels.resize(std::size_t(side) * side * side);
-    for (std::size_t i = 0; i < t->texels.size(); ++i) t->texels[i] = std::uint8_t((i * 37u + seed * 101u) & 0xFFu);
+    for (std::size_t i = 0; i < t->texels.size(); ++i)
+        t->texels[i] = std::uint8_t((i * 37u + seed * 101u) & 0xFFu);
     return t;
 }
 
@@ -55,7 +56,8 @@ TEST_F(FramesInFlight, ThreeFramesOfChangingMediaKeepMemoryFlatAndRaceFree) {
     id.height = h;
     gpu::Image depth = gpu::Image::create(gpu, id);
     std::vector<float> depths(std::size_t(w) * h);
-    for (std::size_t i = 0; i < depths.size(); ++i) depths[i] = i % 3 == 0 ? 0.0f : 0.1f / (5.0f + float(i % 17));
+    for (std::size_t i = 0; i < depths.size(); ++i)
+        depths[i] = i % 3 == 0 ? 0.0f : 0.1f / (5.0f + float(i % 17));
     gpu::upload_image(gpu, depth, gpu::as_bytes_of(depths));
     id.name = "engine colour";
     id.format = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -100,16 +102,18 @@ TEST_F(FramesInFlight, ThreeFramesOfChangingMediaKeepMemoryFlatAndRaceFree) {
             volumes[v].density_texture.texture = v % 2 ? a : b;
         }
         lights.assign(1 + i % 4, PointLight{});
-        for (std::size_t l = 0; l < lights.size(); ++l) lights[l].position = {float(l), 2.0f, -4.0f - 0.1f * float(i)};
+        for (std::size_t l = 0; l < lights.size(); ++l)
+            lights[l].position = {float(l), 2.0f, -4.0f - 0.1f * float(i)};
 
         VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
         begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
         ASSERT_EQ(vkResetCommandBuffer(cmds[slot], 0), VK_SUCCESS);
         ASSERT_EQ(vkBeginCommandBuffer(cmds[slot], &begin), VK_SUCCESS);
-        const CameraState cam =
-            make_camera({0.1f * float(i), 1.5f, 2.0f}, {0.0f, 1.0f, -10.0f}, 60.0f, 0.1f, w, h, halton_jitter(i));
-        const CameraState prev = make_camera({0.1f * float(i) - 0.1f, 1.5f, 2.0f}, {0.0f, 1.0f, -10.0f}, 60.0f,
-                                             0.1f, w, h, halton_jitter(i + 15));
+        const CameraState cam = make_camera({0.1f * float(i), 1.5f, 2.0f}, {0.0f, 1.0f, -10.0f},
+                                            60.0f, 0.1f, w, h, halton_jitter(i));
+        const CameraState prev =
+            make_camera({0.1f * float(i) - 0.1f, 1.5f, 2.0f}, {0.0f, 1.0f, -10.0f}, 60.0f, 0.1f, w,
+                        h, halton_jitter(i + 15));
         VolumetricsFrame f;
         f.command_buffer = cmds[slot];
         f.depth = &depth;

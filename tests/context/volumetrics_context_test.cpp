@@ -32,7 +32,8 @@ glm::mat4 projection(DepthConvention convention, float fov_y = 1.0f, float aspec
     glm::mat4 p = reverse_z_infinite_perspective(fov_y, aspect, k_near);
     const float n = k_near, f = k_far;
     switch (convention) {
-        case DepthConvention::reverse_z_infinite: break;
+        case DepthConvention::reverse_z_infinite:
+            break;
         case DepthConvention::reverse_z_finite:
             p[2][2] = n / (f - n);
             p[3][2] = n * f / (f - n);
@@ -52,8 +53,8 @@ float device_depth(const glm::mat4& p, float z) {
 }
 
 TEST(DepthConvention, EveryConventionMapsToBrumesDepthAsItsClosedForm) {
-    for (DepthConvention c : {DepthConvention::reverse_z_infinite, DepthConvention::reverse_z_finite,
-                              DepthConvention::forward_z}) {
+    for (DepthConvention c : {DepthConvention::reverse_z_infinite,
+                              DepthConvention::reverse_z_finite, DepthConvention::forward_z}) {
         const glm::mat4 p = projection(c);
         const core::PerspectiveDepth d = core::check_projection(p, c, "camera");
         EXPECT_NEAR(d.near_m, k_near, 1e-6f * k_near) << core::to_string(c);
@@ -68,46 +69,54 @@ TEST(DepthConvention, EveryConventionMapsToBrumesDepthAsItsClosedForm) {
             // (three roundings to make it) and the map (two) each err by at most half an ulp
             // of 1 (1.2e-7): 2.4e-7 absolute, 2.4e-7 z / n relative (2% at 9 km with n = 10
             // cm: forward-Z's own precision). Reverse-Z keeps a few ulps everywhere.
-            const float tol = c == DepthConvention::forward_z ? 2.4e-7f * z / k_near + 1e-6f : 4e-7f;
+            const float tol =
+                c == DepthConvention::forward_z ? 2.4e-7f * z / k_near + 1e-6f : 4e-7f;
             EXPECT_NEAR(got / want, 1.0f, tol) << core::to_string(c) << " at " << z << " m";
         }
     }
     // Reverse-Z infinite passes through bit for bit: the demo host's depth is Brume's own.
-    const core::PerspectiveDepth d =
-        core::check_projection(projection(DepthConvention::reverse_z_infinite), DepthConvention::reverse_z_infinite, "c");
-    const shd::DepthConversion conv = core::depth_conversion(d, DepthConvention::reverse_z_infinite, 4, 4);
+    const core::PerspectiveDepth d = core::check_projection(
+        projection(DepthConvention::reverse_z_infinite), DepthConvention::reverse_z_infinite, "c");
+    const shd::DepthConversion conv =
+        core::depth_conversion(d, DepthConvention::reverse_z_infinite, 4, 4);
     EXPECT_EQ(conv.params.x, 1.0f);
     EXPECT_EQ(conv.params.y, 0.0f);
 }
 
 TEST(DepthConvention, AProjectionOfAnotherConventionIsRefusedNamingBoth) {
     const std::string m = test::error_message_of([] {
-        core::check_projection(projection(DepthConvention::forward_z), DepthConvention::reverse_z_infinite, "frame.camera");
+        core::check_projection(projection(DepthConvention::forward_z),
+                               DepthConvention::reverse_z_infinite, "frame.camera");
     });
     EXPECT_THAT(m, HasSubstr("frame.camera.projection"));
     EXPECT_THAT(m, HasSubstr("reverse_z_infinite"));
     EXPECT_THAT(m, HasSubstr("forward_z"));
     glm::mat4 ortho(1.0f);
-    EXPECT_THAT(test::error_message_of([&] { core::check_projection(ortho, DepthConvention::forward_z, "cam"); }),
+    EXPECT_THAT(test::error_message_of(
+                    [&] { core::check_projection(ortho, DepthConvention::forward_z, "cam"); }),
                 HasSubstr("not a perspective projection"));
     glm::mat4 up = projection(DepthConvention::forward_z);
     up[1][1] = -up[1][1];
-    EXPECT_THAT(test::error_message_of([&] { core::check_projection(up, DepthConvention::forward_z, "cam"); }),
+    EXPECT_THAT(test::error_message_of(
+                    [&] { core::check_projection(up, DepthConvention::forward_z, "cam"); }),
                 HasSubstr("y points up"));
     glm::mat4 singular = projection(DepthConvention::forward_z);
     singular[0][0] = 0.0f;
-    EXPECT_THAT(test::error_message_of([&] { core::check_projection(singular, DepthConvention::forward_z, "cam"); }),
+    EXPECT_THAT(test::error_message_of(
+                    [&] { core::check_projection(singular, DepthConvention::forward_z, "cam"); }),
                 HasSubstr("singular"));
     glm::mat4 nan = projection(DepthConvention::forward_z);
     nan[3][2] = NAN;
-    EXPECT_THAT(test::error_message_of([&] { core::check_projection(nan, DepthConvention::forward_z, "cam"); }),
+    EXPECT_THAT(test::error_message_of(
+                    [&] { core::check_projection(nan, DepthConvention::forward_z, "cam"); }),
                 HasSubstr("not finite"));
 }
 
 TEST(View, TheCameraFromMatricesIsTheCameraThatMadeThem) {
-    const CameraState a = make_camera({3.0f, 2.0f, 9.0f}, {0.0f, 1.0f, 0.0f}, 50.0f, 0.1f, 64, 36, {0.25f, -0.375f});
-    const CameraState b = core::camera_from_matrices({a.view, a.proj, a.jitter_px}, DepthConvention::reverse_z_infinite,
-                                                     64, 36, "camera");
+    const CameraState a =
+        make_camera({3.0f, 2.0f, 9.0f}, {0.0f, 1.0f, 0.0f}, 50.0f, 0.1f, 64, 36, {0.25f, -0.375f});
+    const CameraState b = core::camera_from_matrices(
+        {a.view, a.proj, a.jitter_px}, DepthConvention::reverse_z_infinite, 64, 36, "camera");
     EXPECT_LT(glm::length(b.position - a.position), 1e-5f);
     EXPECT_LT(glm::length(b.forward - a.forward), 1e-6f);
     EXPECT_NEAR(b.fov_y_rad, a.fov_y_rad, 1e-6f);
@@ -121,8 +130,8 @@ TEST(View, TheCameraFromMatricesIsTheCameraThatMadeThem) {
 
 class VolumetricsContextTest : public test::GpuTest {
 protected:
-    static gpu::Image image(gpu::Context& ctx, const char* name, VkFormat format, std::uint32_t w, std::uint32_t h,
-                            VkImageUsageFlags usage) {
+    static gpu::Image image(gpu::Context& ctx, const char* name, VkFormat format, std::uint32_t w,
+                            std::uint32_t h, VkImageUsageFlags usage) {
         gpu::ImageDesc d;
         d.name = name;
         d.format = format;
@@ -158,7 +167,8 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     proj[3][2] = cam.near_m * k_far / (cam.near_m - k_far);
     std::vector<float> forward(reverse.pixels.size());
     for (std::size_t i = 0; i < forward.size(); ++i)
-        forward[i] = reverse.pixels[i] > 0.0f ? device_depth(proj, cam.near_m / reverse.pixels[i]) : 1.0f;
+        forward[i] =
+            reverse.pixels[i] > 0.0f ? device_depth(proj, cam.near_m / reverse.pixels[i]) : 1.0f;
     gpu::Image depth = image(ctx(), "engine depth", VK_FORMAT_D32_SFLOAT, w, h,
                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
     gpu::upload_image(ctx(), depth, gpu::as_bytes_of(forward));
@@ -200,12 +210,14 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
 
     std::size_t surfaces = 0;
     for (float d : reverse.pixels) surfaces += d > 0.0f ? 1 : 0;
-    ASSERT_GT(surfaces, reverse.pixels.size() / 4) << "the view must hold surfaces, or depth is not tested";
+    ASSERT_GT(surfaces, reverse.pixels.size() / 4)
+        << "the view must hold surfaces, or depth is not tested";
     double worst = 0.0, sum = 0.0, fog = 0.0;
     for (std::uint32_t y = 0; y < h; ++y)
         for (std::uint32_t x = 0; x < w; ++x) {
             for (int c = 0; c < 4; ++c)
-                ASSERT_EQ(untouched.at(x, y)[c], lit.at(x, y)[c]) << "separate output: the engine's colour is only read";
+                ASSERT_EQ(untouched.at(x, y)[c], lit.at(x, y)[c])
+                    << "separate output: the engine's colour is only read";
             for (int c = 0; c < 3; ++c) {
                 const double a = got.at(x, y)[c], b = want.at(x, y)[c];
                 const double rel = std::abs(a - b) / std::max(std::abs(b), 1e-3);
@@ -215,8 +227,10 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
             }
         }
     const double mean = sum / (3.0 * w * h);
-    std::printf("forward-Z vs the host: worst %.2e, mean %.2e relative (the fog and sky change the lit colour by %.2f)\n",
-                worst, mean, fog / (3.0 * w * h));
+    std::printf(
+        "forward-Z vs the host: worst %.2e, mean %.2e relative (the fog and sky change the lit "
+        "colour by %.2f)\n",
+        worst, mean, fog / (3.0 * w * h));
     // The pictures differ by the forward-Z depth's rounding alone (relative view depth
     // error 2.4e-7 z / n, under 1e-3 at the scene's few hundred metres) and the near plane
     // read back from the projection (an ulp): a colour may land one half-float step
@@ -224,7 +238,8 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     // (measured: worst 9.6e-4, mean 7.5e-6; a 1% depth error gives 1.2e-2 and 7.6e-4).
     EXPECT_LT(worst, 2e-3);
     EXPECT_LT(mean, 1e-4);
-    EXPECT_GT(fog / (3.0 * w * h), 0.05) << "the scene must have visible fog and sky, or this test shows nothing";
+    EXPECT_GT(fog / (3.0 * w * h), 0.05)
+        << "the scene must have visible fog and sky, or this test shows nothing";
 }
 
 class VolumetricsFrameCheck : public VolumetricsContextTest {
@@ -232,19 +247,24 @@ protected:
     static constexpr std::uint32_t w = 16, h = 8;
     void SetUp() override {
         VolumetricsContextTest::SetUp();
-        depth = image(ctx(), "depth", VK_FORMAT_D32_SFLOAT, w, h, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-        color = image(ctx(), "color", VK_FORMAT_R16G16B16A16_SFLOAT, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
-        small = image(ctx(), "small", VK_FORMAT_R16G16B16A16_SFLOAT, w / 2, h, VK_IMAGE_USAGE_STORAGE_BIT);
+        depth = image(ctx(), "depth", VK_FORMAT_D32_SFLOAT, w, h,
+                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        color =
+            image(ctx(), "color", VK_FORMAT_R16G16B16A16_SFLOAT, w, h, VK_IMAGE_USAGE_STORAGE_BIT);
+        small = image(ctx(), "small", VK_FORMAT_R16G16B16A16_SFLOAT, w / 2, h,
+                      VK_IMAGE_USAGE_STORAGE_BIT);
         VolumetricsDesc desc;
         desc.context = &ctx();
         desc.width = w;
         desc.height = h;
         desc.depth_convention = DepthConvention::forward_z;
         volumetrics = VolumetricsContext::create(desc);
-        const CameraState cam = make_camera({0.0f, 2.0f, 5.0f}, {0.0f, 0.0f, 0.0f}, 60.0f, k_near, w, h);
+        const CameraState cam =
+            make_camera({0.0f, 2.0f, 5.0f}, {0.0f, 0.0f, 0.0f}, 60.0f, k_near, w, h);
         frame.depth = &depth;
         frame.color = &color;
-        frame.camera = {cam.view, projection(DepthConvention::forward_z, cam.fov_y_rad, cam.aspect), {}};
+        frame.camera = {
+            cam.view, projection(DepthConvention::forward_z, cam.fov_y_rad, cam.aspect), {}};
         frame.media.height_fog.enabled = true;
         frame.media.height_fog.density_per_m = 0.01f;
     }
@@ -307,7 +327,8 @@ TEST_F(VolumetricsFrameCheck, CascadesLightsAndMediaThatCannotBeUsedAreRefused) 
     frame.cascades.count = 3;
     expect_refused("frame.cascades.count: 3 with an image of 2 layers");
     frame.cascades.count = 2;
-    frame.cascades.world_to_clip = {glm::mat4(1.0f), glm::mat4(1.0f), glm::mat4(1.0f), glm::mat4(1.0f)};
+    frame.cascades.world_to_clip = {glm::mat4(1.0f), glm::mat4(1.0f), glm::mat4(1.0f),
+                                    glm::mat4(1.0f)};
     frame.cascades.end_depth_m = {10.0f, 40.0f, 0.0f, 0.0f};
     frame.cascades.world_to_clip[1][2][2] = INFINITY;
     expect_refused("frame.cascades.world_to_clip[1]: not finite");
@@ -333,9 +354,11 @@ TEST_F(VolumetricsFrameCheck, CascadesLightsAndMediaThatCannotBeUsedAreRefused) 
 
 TEST_F(VolumetricsContextTest, ADescriptionItCannotServeIsRefused) {
     VolumetricsDesc desc;
-    EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }), HasSubstr("VolumetricsDesc.context"));
+    EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }),
+                HasSubstr("VolumetricsDesc.context"));
     desc.context = &ctx();
-    EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }), HasSubstr("VolumetricsDesc.width"));
+    EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }),
+                HasSubstr("VolumetricsDesc.width"));
     desc.width = desc.height = 8;
     desc.depth_format = VK_FORMAT_R8G8B8A8_UNORM;
     EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }),

@@ -30,10 +30,11 @@ void write_blobs_png(const fs::path& path, bool colour = false) {
     for (std::uint32_t z = 0; z < 8; ++z)
         for (std::uint32_t y = 0; y < 16; ++y)
             for (std::uint32_t x = 0; x < 16; ++x) {
-                const float v = 0.5f + 0.5f * std::sin(0.8f * float(x)) * std::cos(0.6f * float(y)) *
-                                           std::cos(1.1f * float(z));
+                const float v = 0.5f + 0.5f * std::sin(0.8f * float(x)) *
+                                           std::cos(0.6f * float(y)) * std::cos(1.1f * float(z));
                 const auto b = std::uint8_t(std::lround(255.0f * std::clamp(v, 0.0f, 1.0f)));
-                std::uint8_t* p = &img.pixels[(std::size_t(z) * 16 + y) * 16 * 4 + std::size_t(x) * 4];
+                std::uint8_t* p =
+                    &img.pixels[(std::size_t(z) * 16 + y) * 16 * 4 + std::size_t(x) * 4];
                 p[0] = p[1] = p[2] = b;
                 if (colour && x == 3 && y == 5) p[1] = std::uint8_t(b ^ 0x40);
             }
@@ -49,7 +50,8 @@ std::string scene_json(const std::string& png, std::uint32_t slices) {
         {"shape": "box", "center": [0, 0, -30], "half_extents": [40, 40, 1], "radius": 0, "albedo": [0.2, 0.2, 0.2]}]},
       "media": {"volumes": [{"shape": "box", "center": [0, 2, -6], "half_extents": [3, 2, 3],
         "rotation_y": 20, "scattering": [0.5, 0.5, 0.5], "absorption": [0.1, 0.1, 0.1],
-        "density_texture": {"file": ")" + png + R"(", "slices": )" + std::to_string(slices) +
+        "density_texture": {"file": ")" +
+           png + R"(", "slices": )" + std::to_string(slices) +
            R"(, "scale": [1, 1, 1], "offset": [0.1, 0, 0]}}]},
       "quality": "high", "output": {"width": 128, "height": 72}})";
 }
@@ -68,9 +70,7 @@ class DensityTextures : public test::GpuTest {};
 TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
     test::TempDir dir("density");
     write_blobs_png(dir.path() / "blobs.png");
-    {
-        std::ofstream(dir.path() / "scene.json") << scene_json("blobs.png", 8);
-    }
+    { std::ofstream(dir.path() / "scene.json") << scene_json("blobs.png", 8); }
     const Scene scene = scene::load_scene_file((dir.path() / "scene.json").string());
     ASSERT_TRUE(scene.media.volumes[0].density_texture.texture);
     EXPECT_EQ(scene.media.volumes[0].density_texture.texture->dims, glm::uvec3(16, 16, 8));
@@ -99,26 +99,20 @@ TEST(DensityTextureFiles, BadTexturesAreRefusedWithFileKeyAndReason) {
     test::TempDir dir("density-bad");
     write_blobs_png(dir.path() / "blobs.png");
     write_blobs_png(dir.path() / "colour.png", true);
-    {
-        std::ofstream(dir.path() / "text.png") << "not a png";
-    }
+    { std::ofstream(dir.path() / "text.png") << "not a png"; }
     struct Case {
         const char* png;
         std::uint32_t slices;
         const char* reason;
     };
     const Case cases[] = {
-        {"colour.png", 8, "coloured"},
-        {"blobs.png", 7, "does not divide into 7 slices"},
-        {"text.png", 8, "cannot read"},
-        {"missing.png", 8, "cannot read"},
+        {"colour.png", 8, "coloured"},  {"blobs.png", 7, "does not divide into 7 slices"},
+        {"text.png", 8, "cannot read"}, {"missing.png", 8, "cannot read"},
         {"blobs.png", 1, "slices"},
     };
     for (const Case& k : cases) {
         const fs::path scene = dir.path() / "scene.json";
-        {
-            std::ofstream(scene) << scene_json(k.png, k.slices);
-        }
+        { std::ofstream(scene) << scene_json(k.png, k.slices); }
         const std::string message =
             test::error_message_of([&] { (void)scene::load_scene_file(scene.string()); });
         EXPECT_NE(message.find("/media/volumes/0/density_texture"), std::string::npos) << message;

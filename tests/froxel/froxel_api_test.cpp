@@ -50,7 +50,8 @@ TEST_F(FroxelApi, InvalidFogVolumesAreRefusedByIndexAndField) {
         {"rotation", [](MediumVolume& v) { v.rotation_x_deg = NAN; }},
         {"density", [](MediumVolume& v) { v.density = -1.0f; }},
         {"falloff", [](MediumVolume& v) { v.falloff_m = NAN; }},
-        {"radius", [](MediumVolume& v) {
+        {"radius",
+         [](MediumVolume& v) {
              v.shape = VolumeShape::sphere;
              v.radius_m = 0.0f;
          }},
@@ -89,7 +90,8 @@ TEST_F(FroxelApi, FogVolumesAreRefusedAsTheSceneFileRefusesThem) {
     s.media.height_fog.density_per_m = 0.01f;
     s.output = {32, 18, 1};
     HostScene host(ctx(), s, 32, 18);
-    const std::string box = R"({"brume_scene": 1, "media": {"volumes": [{"shape": "box", "center": [0, 1, -5],
+    const std::string box =
+        R"({"brume_scene": 1, "media": {"volumes": [{"shape": "box", "center": [0, 1, -5],
         "half_extents": [1, 1, 1], "scattering": [0.1, 0.1, 0.1], )";
     struct Case {
         const char* file;  // the rest of the volume's keys
@@ -98,9 +100,12 @@ TEST_F(FroxelApi, FogVolumesAreRefusedAsTheSceneFileRefusesThem) {
         const char* api_says;
     };
     const Case cases[] = {
-        {R"("density": 1500})", "/media/volumes/0/density: must be a finite number <= 1000 (got 1500)",
-         [](MediumVolume& v) { v.density = 1500.0f; }, "fog volume 0: density: 1500 is outside [0, 1000]"},
-        {R"("emission": [10, 10, 10]})", "/media/volumes/0/emission/0: must be 0 where absorption is 0",
+        {R"("density": 1500})",
+         "/media/volumes/0/density: must be a finite number <= 1000 (got 1500)",
+         [](MediumVolume& v) { v.density = 1500.0f; },
+         "fog volume 0: density: 1500 is outside [0, 1000]"},
+        {R"("emission": [10, 10, 10]})",
+         "/media/volumes/0/emission/0: must be 0 where absorption is 0",
          [](MediumVolume& v) { v.emission = glm::vec3(10.0f); },
          "fog volume 0: emission[0]: must be 0 where absorption is 0"},
     };
@@ -155,17 +160,20 @@ TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
     shd::FroxelConstants k = fv.constants();
     std::vector<shd::GpuFogVolume> volumes;
     for (const auto& v : s.media.volumes) volumes.push_back(froxel::make_gpu_fog_volume(v));
-    const froxel::FogVolumeBins bins = froxel::bin_fog_volumes(volumes, k, host.state().camera.view_proj);
+    const froxel::FogVolumeBins bins =
+        froxel::bin_fog_volumes(volumes, k, host.state().camera.view_proj);
     std::size_t hits = 0, listed_total = bins.entries.size();
     for (std::uint32_t z = 0; z < k.grid.z; ++z)
         for (std::uint32_t y = 0; y < k.grid.y; ++y)
             for (std::uint32_t x = 0; x < k.grid.x; ++x)
                 for (int sample = 0; sample < 8; ++sample) {
-                    const glm::vec3 f = glm::vec3(x, y, z) +
-                                        (glm::vec3(sample & 1, (sample >> 1) & 1, sample >> 2) * 0.98f + 0.01f);
+                    const glm::vec3 f =
+                        glm::vec3(x, y, z) +
+                        (glm::vec3(sample & 1, (sample >> 1) & 1, sample >> 2) * 0.98f + 0.01f);
                     const glm::vec3 p = shd::froxel_world_position(k, f);
-                    const std::uint32_t bin = std::min(x / bins.bin_size, bins.bins_x - 1) +
-                                              std::min(y / bins.bin_size, bins.bins_y - 1) * bins.bins_x;
+                    const std::uint32_t bin =
+                        std::min(x / bins.bin_size, bins.bins_x - 1) +
+                        std::min(y / bins.bin_size, bins.bins_y - 1) * bins.bins_x;
                     for (std::uint32_t i = 0; i < volumes.size(); ++i) {
                         const shd::GpuFogVolume& v = volumes[i];
                         const glm::vec3 d = p - glm::vec3(v.center_shape);
@@ -173,22 +181,28 @@ TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
                         if (v.center_shape.w > 0.5f) {
                             inside = glm::dot(d, d) <= v.extent.w * v.extent.w;
                         } else {
-                            const glm::quat q(v.orientation.w, v.orientation.x, v.orientation.y, v.orientation.z);
+                            const glm::quat q(v.orientation.w, v.orientation.x, v.orientation.y,
+                                              v.orientation.z);
                             const glm::vec3 local = glm::conjugate(q) * d;
-                            inside = glm::all(glm::lessThanEqual(glm::abs(local), glm::vec3(v.extent)));
+                            inside =
+                                glm::all(glm::lessThanEqual(glm::abs(local), glm::vec3(v.extent)));
                         }
                         if (!inside) continue;
                         ++hits;
                         ASSERT_TRUE(float(z) >= v.rotation.z && float(z) <= v.rotation.w)
-                            << "volume " << i << " outside its slice range at froxel " << x << " " << y << " " << z;
+                            << "volume " << i << " outside its slice range at froxel " << x << " "
+                            << y << " " << z;
                         const glm::uvec2 b = bins.bins[bin];
                         bool listed = false;
-                        for (std::uint32_t e = 0; e < b.y; ++e) listed = listed || bins.entries[b.x + e] == i;
-                        ASSERT_TRUE(listed) << "volume " << i << " not in the bin of froxel " << x << " " << y << " " << z;
+                        for (std::uint32_t e = 0; e < b.y; ++e)
+                            listed = listed || bins.entries[b.x + e] == i;
+                        ASSERT_TRUE(listed) << "volume " << i << " not in the bin of froxel " << x
+                                            << " " << y << " " << z;
                     }
                 }
-    std::printf("culling: %zu point-volume hits checked; %zu list entries for %zu volumes over %u bins\n", hits,
-                listed_total, volumes.size(), bins.bins_x * bins.bins_y);
+    std::printf(
+        "culling: %zu point-volume hits checked; %zu list entries for %zu volumes over %u bins\n",
+        hits, listed_total, volumes.size(), bins.bins_x * bins.bins_y);
     EXPECT_GT(hits, 1000u);
     // It must cull: far fewer entries than every volume in every bin (measured 18%).
     EXPECT_LT(listed_total, volumes.size() * bins.bins.size() / 3);

@@ -2,8 +2,8 @@
 // hands the rest of the view ray to the sky pass. Against the sky pass alone, which marches
 // the whole ray per pixel with the same maths (tested against the CPU and the path-traced
 // reference in tests/sky and tests/integration): a wall 3 km away and the sky above it,
-// the sun 5 degrees up ahead (the wall 1.5 km away). What differs is the froxels' integration (64 logarithmic
-// slices against 32 uniform steps) and their filter across columns (2.2 degrees here).
+// the sun 5 degrees up ahead (the wall 1.5 km away). What differs is the froxels' integration (64
+// logarithmic slices against 32 uniform steps) and their filter across columns (2.2 degrees here).
 #include <cmath>
 #include <cstdio>
 
@@ -39,7 +39,8 @@ TEST_F(FroxelAtmosphere, AerialPerspectiveAgreesWithThePerPixelMarch) {
         host.set_froxel_fog(froxels);
         for (std::uint32_t f = 0; f < (froxels ? 8u : 1u); ++f)
             test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, f, nullptr); });
-        return std::make_pair(io::read_image_rgba(ctx(), host.color()), io::read_image_rgba(ctx(), host.depth()));
+        return std::make_pair(io::read_image_rgba(ctx(), host.color()),
+                              io::read_image_rgba(ctx(), host.depth()));
     };
     const auto [with, depth] = render(true);
     const auto [alone, unused] = render(false);
@@ -59,8 +60,9 @@ TEST_F(FroxelAtmosphere, AerialPerspectiveAgreesWithThePerPixelMarch) {
                 ++sky_n;
             }
         }
-    std::printf("froxel air vs per-pixel march: wall %.2e (%zu px), sky %.2e (%zu px), worst %.2e\n",
-                wall_sum / double(wall_n), wall_n, sky_sum / double(sky_n), sky_n, worst);
+    std::printf(
+        "froxel air vs per-pixel march: wall %.2e (%zu px), sky %.2e (%zu px), worst %.2e\n",
+        wall_sum / double(wall_n), wall_n, sky_sum / double(sky_n), sky_n, worst);
     ASSERT_GT(wall_n, with.pixel_count() / 4);
     ASSERT_GT(sky_n, with.pixel_count() / 4);
     EXPECT_LT(wall_sum / double(wall_n), 0.02);

@@ -23,7 +23,8 @@ struct Volume4 {
     glm::uvec3 size{0};
     std::vector<float> texels;
     vec4 at(ivec3 p) const {
-        const std::size_t i = ((std::size_t(p.z) * size.y + std::size_t(p.y)) * size.x + std::size_t(p.x)) * 4;
+        const std::size_t i =
+            ((std::size_t(p.z) * size.y + std::size_t(p.y)) * size.x + std::size_t(p.x)) * 4;
         return vec4(texels[i], texels[i + 1], texels[i + 2], texels[i + 3]);
     }
     // Trilinear between texel centres, clamped at the edges (the samplers' behaviour).
@@ -33,7 +34,9 @@ struct Volume4 {
         const ivec3 p0 = ivec3(p);
         const ivec3 p1 = min(p0 + ivec3(1), ivec3(size) - ivec3(1));
         const vec3 f = p - vec3(p0);
-        auto x0 = [&](int y, int z) { return mix(at(ivec3(p0.x, y, z)), at(ivec3(p1.x, y, z)), f.x); };
+        auto x0 = [&](int y, int z) {
+            return mix(at(ivec3(p0.x, y, z)), at(ivec3(p1.x, y, z)), f.x);
+        };
         const vec4 c0 = mix(x0(p0.y, p0.z), x0(p1.y, p0.z), f.y);
         const vec4 c1 = mix(x0(p0.y, p1.z), x0(p1.y, p1.z), f.y);
         return mix(c0, c1, f.z);
@@ -51,7 +54,7 @@ inline Volume4 read_volume(gpu::Context& ctx, gpu::Image& image) {
 struct FroxelCpu {
     FroxelConstants froxel{};
     SkyConstants sky{};
-    std::vector<GpuFogVolume> volumes;   // culled (bin_fog_volumes) for this frame
+    std::vector<GpuFogVolume> volumes;  // culled (bin_fog_volumes) for this frame
     froxel::FogVolumeBins bins;
     std::vector<std::uint8_t> density_texels;  // the pool the volumes' texture.w index
     std::vector<GpuPointLight> lights;
@@ -66,7 +69,8 @@ struct FroxelCpu {
     GpuPointLight br_point_light(uint i) const { return lights[i]; }
     float br_cascade_texel(ivec3 t) const {
         const auto res = std::size_t(sky.cascade_params.x);
-        return (*cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
+        return (
+            *cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
     }
     void br_integrated(vec3 uvw, vec3& L, vec3& T) const {
         L = vec3(integrated_scatter->sample(uvw));

@@ -69,7 +69,9 @@ Scene foggy_scene() {
     return s;
 }
 
-float rel(float got, float want, float floor) { return std::abs(got - want) / std::max(std::abs(want), floor); }
+float rel(float got, float want, float floor) {
+    return std::abs(got - want) / std::max(std::abs(want), floor);
+}
 
 class FroxelPasses : public test::GpuTest {};
 
@@ -115,11 +117,13 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
             for (std::uint32_t j = 0; j < tile; ++j)
                 for (std::uint32_t i = 0; i < tile; ++i) {
                     const std::uint32_t px = x * tile + i, py = y * tile + j;
-                    if (px < depth.width && py < depth.height) nearest = std::min(nearest, depth.at(px, py)[0]);
+                    if (px < depth.width && py < depth.height)
+                        nearest = std::min(nearest, depth.at(px, py)[0]);
                 }
             float z = 1.0f;
             if (nearest > 0.0f && nearest < 1e30f)
-                z = std::clamp(shd::froxel_z01_from_depth(cpu.froxel.depth, cpu.froxel.camera_position.w / nearest),
+                z = std::clamp(shd::froxel_z01_from_depth(cpu.froxel.depth,
+                                                          cpu.froxel.camera_position.w / nearest),
                                0.0f, 1.0f);
             column[y * grid.x + x] = z;
         }
@@ -156,15 +160,18 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
                 glm::vec3 ph;
                 cpu.froxel_populate(f, m, r, ph);
                 const glm::vec4 gm = media.at(f), gr = radiance.at(f), gp = phase.at(f);
-                for (int c = 0; c < 4; ++c) worst_media = std::max(worst_media, rel(gm[c], m[c], 1e-3f * media_max));
+                for (int c = 0; c < 4; ++c)
+                    worst_media = std::max(worst_media, rel(gm[c], m[c], 1e-3f * media_max));
                 for (int c = 0; c < 3; ++c)
-                    worst_radiance = std::max(worst_radiance, rel(gr[c], r[c], 1e-3f * radiance_max));
+                    worst_radiance =
+                        std::max(worst_radiance, rel(gr[c], r[c], 1e-3f * radiance_max));
                 // Visibility: bilinear over cascade texels; a 0/1 flip at a texel edge is
                 // float rounding of the texel coordinate: count, do not fail on, those.
                 const float dv = std::abs(gr.w - r.w);
                 if (dv < 0.5f) worst_visibility = std::max(worst_visibility, dv);
                 (r.w > 0.5f ? lit_froxels : shadowed_froxels) += 1;
-                const glm::vec3 want_phase = ph * glm::vec3(0.5f, 0.5f, 1.0f) + glm::vec3(0.5f, 0.5f, 0.0f);
+                const glm::vec3 want_phase =
+                    ph * glm::vec3(0.5f, 0.5f, 1.0f) + glm::vec3(0.5f, 0.5f, 0.0f);
                 for (int c = 0; c < 3; ++c)
                     worst_phase = std::max(worst_phase, std::abs(gp[c] - want_phase[c]));
             }
@@ -194,7 +201,8 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
                 if (z < count) {
                     glm::vec4 in, ext;
                     const glm::vec4 gp = phase.at(f);
-                    const glm::vec3 ph = glm::vec3(gp) * glm::vec3(2.0f, 2.0f, 1.0f) - glm::vec3(1.0f, 1.0f, 0.0f);
+                    const glm::vec3 ph =
+                        glm::vec3(gp) * glm::vec3(2.0f, 2.0f, 1.0f) - glm::vec3(1.0f, 1.0f, 0.0f);
                     cpu.froxel_in_scatter(f, media.at(f), radiance.at(f), ph, in, ext);
                     // The GPU stored them in half floats before integrating.
                     cpu.froxel_integrate_slice(z, mpd, glm::vec3(in), glm::vec3(ext), acc_L, acc_T);
@@ -223,15 +231,17 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
         for (std::uint32_t x = 0; x < out.width; ++x) {
             glm::vec3 l, t;
             cpu.froxel_lookup(glm::vec2(x, y) + glm::vec2(0.5f), depth.at(x, y)[0], l, t);
-            const float slice = std::floor(
-                std::clamp(shd::froxel_z01_from_depth(
-                               cpu.froxel.depth, shd::froxel_scene_depth(cpu.froxel, glm::vec2(x, y) + 0.5f,
-                                                                         depth.at(x, y)[0])),
-                           0.0f, 1.0f) *
-                float(grid.z));
+            const float slice =
+                std::floor(std::clamp(shd::froxel_z01_from_depth(
+                                          cpu.froxel.depth, shd::froxel_scene_depth(
+                                                                cpu.froxel, glm::vec2(x, y) + 0.5f,
+                                                                depth.at(x, y)[0])),
+                                      0.0f, 1.0f) *
+                           float(grid.z));
             EXPECT_EQ(aov_l.at(x, y)[3], std::min(slice, float(grid.z) - 1.0f)) << x << " " << y;
             for (int c = 0; c < 3; ++c) {
-                worst_aov = std::max(worst_aov, rel(aov_l.at(x, y)[c], l[c] / cpu.froxel.exposure.x, 1e-3f * aov_max));
+                worst_aov = std::max(worst_aov, rel(aov_l.at(x, y)[c], l[c] / cpu.froxel.exposure.x,
+                                                    1e-3f * aov_max));
                 worst_aov = std::max(worst_aov, std::abs(aov_t.at(x, y)[c] - t[c]));
                 const float want = lit.at(x, y)[c] * t[c] + l[c] / cpu.froxel.exposure.x;
                 // lavapipe's trilinear weights have 8 fractional bits: 2e-3 of a texel step.
@@ -240,10 +250,11 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
         }
     EXPECT_LT(worst_apply, 5e-3f);
     EXPECT_LT(worst_aov, 5e-3f);  // the AOVs: the same lookup, in half floats
-    std::printf("froxel %ux%ux%u: depth %.1e, media %.1e, radiance %.1e, visibility %.1e, phase %.1e, "
-                "integrated L %.1e T %.1e, apply %.1e\n",
-                grid.x, grid.y, grid.z, worst_depth, worst_media, worst_radiance, worst_visibility, worst_phase,
-                worst_L, worst_T, worst_apply);
+    std::printf(
+        "froxel %ux%ux%u: depth %.1e, media %.1e, radiance %.1e, visibility %.1e, phase %.1e, "
+        "integrated L %.1e T %.1e, apply %.1e\n",
+        grid.x, grid.y, grid.z, worst_depth, worst_media, worst_radiance, worst_visibility,
+        worst_phase, worst_L, worst_T, worst_apply);
 }
 
 }  // namespace

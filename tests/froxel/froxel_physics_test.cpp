@@ -81,7 +81,8 @@ TEST_F(FroxelPhysics, ConstantAmbientGivesAlbedoTimesOneMinusTransmittance) {
         for (int c = 0; c < 3; ++c) {
             const float t = T.texels[i + c];
             min_T = std::min(min_T, t);
-            worst = std::max(worst, std::abs(L.texels[i + c] / pre - want_scale * (1.0f - t)) / want_scale);
+            worst = std::max(
+                worst, std::abs(L.texels[i + c] / pre - want_scale * (1.0f - t)) / want_scale);
         }
     std::printf("1 - T identity: worst %.2e of rho A over %zu froxels (T down to %.3f)\n", worst,
                 L.texels.size() / 4, min_T);
@@ -141,7 +142,8 @@ TEST_F(FroxelPhysics, HeightFogTransmittanceMatchesTheClosedFormPerPixel) {
             const glm::vec3 dir = shd::froxel_pixel_ray(k, pixel);
             const float view_depth = shd::froxel_scene_depth(k, pixel, depth.at(x, y)[0]);
             const float t = view_depth / glm::dot(dir, glm::vec3(k.camera_forward));
-            const float want = shd::height_fog_transmittance(glm::vec3(k.camera_position), dir, t, 0.02f, 0.05f, 0.0f);
+            const float want = shd::height_fog_transmittance(glm::vec3(k.camera_position), dir, t,
+                                                             0.02f, 0.05f, 0.0f);
             const float got = fogged.at(x, y)[1] / bare.at(x, y)[1];
             const float err = std::abs(got - want);
             (depth.at(x, y)[0] > 0.0f ? signed_wall : signed_sky) += got - want;
@@ -151,9 +153,11 @@ TEST_F(FroxelPhysics, HeightFogTransmittanceMatchesTheClosedFormPerPixel) {
             if (depth.at(x, y)[0] > 0.0f) ++wall_pixels;
         }
     const double mean = sum_err / double(n);
-    std::printf("signed: wall %.3e sky %.3e\n", signed_wall / double(wall_pixels), signed_sky / double(n - wall_pixels));
-    std::printf("height fog transmittance per pixel: mean |error| %.2e, worst %.2e (%zu wall pixels)\n", mean,
-                worst, wall_pixels);
+    std::printf("signed: wall %.3e sky %.3e\n", signed_wall / double(wall_pixels),
+                signed_sky / double(n - wall_pixels));
+    std::printf(
+        "height fog transmittance per pixel: mean |error| %.2e, worst %.2e (%zu wall pixels)\n",
+        mean, worst, wall_pixels);
     EXPECT_GT(wall_pixels, n / 8);
     EXPECT_LT(mean, 5e-3);
     EXPECT_LT(worst, 4e-2f);

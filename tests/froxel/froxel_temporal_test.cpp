@@ -66,7 +66,8 @@ double mean_rel_change(const io::ImageRGBA32F& a, const io::ImageRGBA32F& b) {
     double sum = 0.0;
     for (std::size_t i = 0; i < a.pixel_count(); ++i)
         for (int c = 0; c < 3; ++c)
-            sum += std::abs(a.pixels[i * 4 + c] - b.pixels[i * 4 + c]) / std::max(b.pixels[i * 4 + c], 1e-3f);
+            sum += std::abs(a.pixels[i * 4 + c] - b.pixels[i * 4 + c]) /
+                   std::max(b.pixels[i * 4 + c], 1e-3f);
     return sum / double(a.pixel_count() * 3);
 }
 
@@ -87,8 +88,8 @@ TEST_F(FroxelTemporal, AStillCameraConverges) {
     fresh.reset_history();
     const io::ImageRGBA32F b = render(fresh, 40);
     const double spread = mean_rel_change(b, a);
-    std::printf("frame-to-frame change at frame 40: %.2e with history, %.2e without (%.2fx)\n", accumulated,
-                spread, accumulated / spread);
+    std::printf("frame-to-frame change at frame 40: %.2e with history, %.2e without (%.2fx)\n",
+                accumulated, spread, accumulated / spread);
     EXPECT_GT(spread, 0.0) << "the jitter should move the samples";
     EXPECT_LT(accumulated, 0.3 * spread);
 }
@@ -120,8 +121,8 @@ TEST_F(FroxelTemporal, AMovingLightLeavesNoTrail) {
         for (std::uint32_t x = 0; x < before.width; ++x)
             if (before.at(x, y)[1] > before.at(bx, by)[1]) bx = x, by = y;
     const float old_spot = moved.at(bx, by)[1], old_spot_want = want.at(bx, by)[1];
-    std::printf("old spot (%u, %u): %.3g before the move, %.3g after, %.3g without a move\n", bx, by,
-                before.at(bx, by)[1], old_spot, old_spot_want);
+    std::printf("old spot (%u, %u): %.3g before the move, %.3g after, %.3g without a move\n", bx,
+                by, before.at(bx, by)[1], old_spot, old_spot_want);
     EXPECT_GT(before.at(bx, by)[1], 2.0f * old_spot_want) << "the lamp should light its old spot";
     EXPECT_LT(std::abs(old_spot - old_spot_want), 0.05f * old_spot_want);
     io::ImageRGBA32F a, b;
@@ -149,8 +150,9 @@ TEST_F(FroxelTemporal, AMovingCameraLeavesNoTrail) {
         CameraKey key;
         key.time_s = double(k) * 12.0 / 30.0;
         key.position = glm::vec3(-1.8f + 3.6f * float(k), 2.0f, 8.0f - 1.2f * float(k));
-        key.target = key.position + glm::vec3(std::sin(glm::radians(-12.0f + 24.0f * float(k))), 0.0f,
-                                              -std::cos(glm::radians(-12.0f + 24.0f * float(k))));
+        key.target =
+            key.position + glm::vec3(std::sin(glm::radians(-12.0f + 24.0f * float(k))), 0.0f,
+                                     -std::cos(glm::radians(-12.0f + 24.0f * float(k))));
         key.fov_y_deg = 40.0f;
         s.camera.path.push_back(key);
     }
@@ -166,13 +168,17 @@ TEST_F(FroxelTemporal, AMovingCameraLeavesNoTrail) {
         o.spp = 16;
         o.frame = f;
         const reference::Result ref = reference::render(s, o);
-        with_history += compare::compare_images(io::read_image_rgba(ctx(), moving.color()), ref.radiance, {})
-                            .mean_rel_error;
+        with_history +=
+            compare::compare_images(io::read_image_rgba(ctx(), moving.color()), ref.radiance, {})
+                .mean_rel_error;
         without +=
-            compare::compare_images(io::read_image_rgba(ctx(), fresh.color()), ref.radiance, {}).mean_rel_error;
+            compare::compare_images(io::read_image_rgba(ctx(), fresh.color()), ref.radiance, {})
+                .mean_rel_error;
     }
-    std::printf("mean relative error against the reference, moving camera: with history %.4f, without %.4f\n",
-                with_history / 8.0, without / 8.0);
+    std::printf(
+        "mean relative error against the reference, moving camera: with history %.4f, without "
+        "%.4f\n",
+        with_history / 8.0, without / 8.0);
     EXPECT_LT(with_history, 1.10 * without);
 }
 

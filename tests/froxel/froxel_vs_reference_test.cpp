@@ -221,7 +221,8 @@ INSTANTIATE_TEST_SUITE_P(
     Fog, FroxelVsReference,
     ::testing::Values(FogCase{"point_light_in_fog", point_light_in_fog, 27.0, 0.16, 0.8, 1.05, 1.4},
                       FogCase{"emissive_sphere", emissive_sphere, 17.0, 0.8, 15.0, 0.95, 1.08},
-                      FogCase{"camera_inside_volume", camera_inside_volume, 36.0, 0.035, 0.25, 0.95, 1.06},
+                      FogCase{"camera_inside_volume", camera_inside_volume, 36.0, 0.035, 0.25, 0.95,
+                              1.06},
                       FogCase{"sunlit_valley", sunlit_valley, 31.0, 0.08, 0.27, 0.88, 1.05},
                       FogCase{"rotated_soft_box", rotated_soft_box, 29.0, 0.06, 0.8, 0.95, 1.05}),
     [](const ::testing::TestParamInfo<FogCase>& param) { return std::string(param.param.name); });

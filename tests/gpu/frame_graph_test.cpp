@@ -43,22 +43,33 @@ TEST_F(FrameGraphTest, PassesRunInOrderAndWhatNobodyReadsIsCulled) {
     const auto unused = g.create_image(desc("unused"), core::Lifetime::transient);
     const auto out = g.create_image(desc("out"), core::Lifetime::persistent);
     std::string log;
-    g.add_pass("make a", [&](core::PassBuilder& b) { b.write(a); },
-               [&](gpu::Recorder& rec, core::PassResources& r) {
-                   rec.clear_image(r.image(a), glm::vec4(2.0f));
-                   log += "make a;";
-               });
-    g.add_pass("dead end", [&](core::PassBuilder& b) { b.write(unused); },
-               [&](gpu::Recorder&, core::PassResources&) { log += "dead end;"; });
-    g.add_pass("side effect", [](core::PassBuilder&) {}, [&](gpu::Recorder&, core::PassResources&) { log += "side effect;"; });
-    g.add_pass("a to out", [&](core::PassBuilder& b) { b.read(a); b.write(out); },
-               [&](gpu::Recorder& rec, core::PassResources& r) {
-                   rec.clear_image(r.image(out), glm::vec4(3.0f));
-                   log += "a to out;";
-               });
+    g.add_pass(
+        "make a", [&](core::PassBuilder& b) { b.write(a); },
+        [&](gpu::Recorder& rec, core::PassResources& r) {
+            rec.clear_image(r.image(a), glm::vec4(2.0f));
+            log += "make a;";
+        });
+    g.add_pass(
+        "dead end", [&](core::PassBuilder& b) { b.write(unused); },
+        [&](gpu::Recorder&, core::PassResources&) { log += "dead end;"; });
+    g.add_pass(
+        "side effect", [](core::PassBuilder&) {},
+        [&](gpu::Recorder&, core::PassResources&) { log += "side effect;"; });
+    g.add_pass(
+        "a to out",
+        [&](core::PassBuilder& b) {
+            b.read(a);
+            b.write(out);
+        },
+        [&](gpu::Recorder& rec, core::PassResources& r) {
+            rec.clear_image(r.image(out), glm::vec4(3.0f));
+            log += "a to out;";
+        });
     g.compile();
     EXPECT_EQ(g.pass_order(), (std::vector<std::string>{"make a", "side effect", "a to out"}));
-    EXPECT_EQ(g.describe(), "make a: reads -; writes a\nside effect: reads -; writes -\na to out: reads a; writes out\n");
+    EXPECT_EQ(g.describe(),
+              "make a: reads -; writes a\nside effect: reads -; writes -\na to out: reads a; "
+              "writes out\n");
     run(g, ring, 0);
     EXPECT_EQ(log, "make a;side effect;a to out;");
     EXPECT_EQ(io::read_image_rgba(ctx(), g.image(out)).at(7, 3)[0], 3.0f);
@@ -69,19 +80,37 @@ TEST_F(FrameGraphTest, AReadOfWhatNoEarlierPassWritesIsRefusedNamingBoth) {
     core::FrameGraph g(ctx(), ring, 8, 4);
     const auto t = g.create_image(desc("froxel scatter"), core::Lifetime::transient);
     const auto out = g.create_image(desc("out"), core::Lifetime::persistent);
-    g.add_pass("integrate", [&](core::PassBuilder& b) { b.read(t); b.write(out); }, [](gpu::Recorder&, core::PassResources&) {});
-    g.add_pass("in-scatter", [&](core::PassBuilder& b) { b.write(t); }, [](gpu::Recorder&, core::PassResources&) {});
+    g.add_pass(
+        "integrate",
+        [&](core::PassBuilder& b) {
+            b.read(t);
+            b.write(out);
+        },
+        [](gpu::Recorder&, core::PassResources&) {});
+    g.add_pass(
+        "in-scatter", [&](core::PassBuilder& b) { b.write(t); },
+        [](gpu::Recorder&, core::PassResources&) {});
     const std::string m = test::error_message_of([&] { g.compile(); });
-    EXPECT_THAT(m, HasSubstr("pass 'integrate' reads 'froxel scatter', which no earlier pass writes"));
+    EXPECT_THAT(m,
+                HasSubstr("pass 'integrate' reads 'froxel scatter', which no earlier pass writes"));
     // Last frame's image of something without history is refused too.
     core::FrameGraph h(ctx(), ring, 8, 4);
     const auto plain = h.create_image(desc("plain"), core::Lifetime::persistent);
-    h.add_pass("p", [&](core::PassBuilder& b) { b.read_history(plain); b.write(plain); }, [](gpu::Recorder&, core::PassResources&) {});
-    EXPECT_THAT(test::error_message_of([&] { h.compile(); }), HasSubstr("reads last frame's 'plain', which has no history"));
+    h.add_pass(
+        "p",
+        [&](core::PassBuilder& b) {
+            b.read_history(plain);
+            b.write(plain);
+        },
+        [](gpu::Recorder&, core::PassResources&) {});
+    EXPECT_THAT(test::error_message_of([&] { h.compile(); }),
+                HasSubstr("reads last frame's 'plain', which has no history"));
     // An import the frame does not bind.
     core::FrameGraph i(ctx(), ring, 8, 4);
     const auto engine = i.import_image("engine colour");
-    i.add_pass("apply", [&](core::PassBuilder& b) { b.read_write(engine); }, [](gpu::Recorder&, core::PassResources&) {});
+    i.add_pass(
+        "apply", [&](core::PassBuilder& b) { b.read_write(engine); },
+        [](gpu::Recorder&, core::PassResources&) {});
     i.compile();
     i.begin_frame();
     std::string unbound;
@@ -89,7 +118,8 @@ TEST_F(FrameGraphTest, AReadOfWhatNoEarlierPassWritesIsRefusedNamingBoth) {
         gpu::Recorder rec(ctx(), cmd);
         unbound = test::error_message_of([&] { i.execute(rec); });
     });
-    EXPECT_THAT(unbound, HasSubstr("pass 'apply' needs 'engine colour', which is not bound this frame"));
+    EXPECT_THAT(unbound,
+                HasSubstr("pass 'apply' needs 'engine colour', which is not bound this frame"));
 }
 
 TEST_F(FrameGraphTest, HistoryPingPongsAndIsForgottenOnResizeAndInvalidation) {
@@ -98,11 +128,16 @@ TEST_F(FrameGraphTest, HistoryPingPongsAndIsForgottenOnResizeAndInvalidation) {
     const auto h = g.create_image(desc("accumulated", 0.5f), core::Lifetime::history);
     float value = 0.0f;
     std::vector<bool> valid;
-    g.add_pass("accumulate", [&](core::PassBuilder& b) { b.read_history(h); b.write(h); },
-               [&](gpu::Recorder& rec, core::PassResources& r) {
-                   valid.push_back(r.history_valid(h));
-                   rec.clear_image(r.image(h), glm::vec4(value));
-               });
+    g.add_pass(
+        "accumulate",
+        [&](core::PassBuilder& b) {
+            b.read_history(h);
+            b.write(h);
+        },
+        [&](gpu::Recorder& rec, core::PassResources& r) {
+            valid.push_back(r.history_valid(h));
+            rec.clear_image(r.image(h), glm::vec4(value));
+        });
     for (std::uint64_t f = 0; f < 3; ++f) {
         value = float(f + 1);
         run(g, ring, f);

@@ -304,17 +304,15 @@ TEST_F(VolumeTest, ThreeDimensionalImageWriteThenSample) {
             Recorder rec(ctx(), cmd);
             // Mode 0 writes `volume`; mode 1 samples it (storage write -> sampled read).
             std::uint32_t mode = 0;
-            rec.dispatch_over(p,
-                              {{"volume_out", &volume},
-                               {"volume_in", &unused, sampler},
-                               {"samples", &samples}},
-                              mode, {6, 5, 7});
+            rec.dispatch_over(
+                p,
+                {{"volume_out", &volume}, {"volume_in", &unused, sampler}, {"samples", &samples}},
+                mode, {6, 5, 7});
             mode = 1;
-            rec.dispatch_over(p,
-                              {{"volume_out", &unused},
-                               {"volume_in", &volume, sampler},
-                               {"samples", &samples}},
-                              mode, {6, 5, 7});
+            rec.dispatch_over(
+                p,
+                {{"volume_out", &unused}, {"volume_in", &volume, sampler}, {"samples", &samples}},
+                mode, {6, 5, 7});
         });
         const auto bytes = readback_buffer(ctx(), samples);
         std::vector<float> v(6 * 5 * 7);

@@ -45,9 +45,11 @@ TEST_F(Subresources, AMipChainIsBuiltLevelByLevelWithBarriersPerLevel) {
     std::vector<float> texels(std::size_t(size) * size * 4);
     for (std::uint32_t y = 0; y < size; ++y)
         for (std::uint32_t x = 0; x < size; ++x)
-            for (int c = 0; c < 4; ++c) texels[(std::size_t(y) * size + x) * 4 + c] = float(x * x + 3 * y + c);
+            for (int c = 0; c < 4; ++c)
+                texels[(std::size_t(y) * size + x) * 4 + c] = float(x * x + 3 * y + c);
     gpu::upload_image(ctx(), chain, gpu::as_bytes_of(texels));
-    gpu::Image level2 = image(ctx(), "level 2 out", 4, 1), level4 = image(ctx(), "level 4 out", 1, 1);
+    gpu::Image level2 = image(ctx(), "level 2 out", 4, 1),
+               level4 = image(ctx(), "level 4 out", 1, 1);
     auto& p = ctx().pipeline("tests/mip_probe");
     const VkSampler nearest = ctx().nearest_clamp_sampler();
     test::submit_and_wait([&](VkCommandBuffer cmd) {
@@ -59,9 +61,13 @@ TEST_F(Subresources, AMipChainIsBuiltLevelByLevelWithBarriersPerLevel) {
                           gpu::Bind{"coarser", &chain, gpu::Subresources{k, 1}}},
                          Push{0u, 0.0f}, p.groups_for({s, s, 1}));
         }
-        rec.dispatch(p, {gpu::Bind{"finer", &chain, gpu::Subresources{2, 1}, false, nearest}, gpu::Bind{"coarser", &level2}},
+        rec.dispatch(p,
+                     {gpu::Bind{"finer", &chain, gpu::Subresources{2, 1}, false, nearest},
+                      gpu::Bind{"coarser", &level2}},
                      Push{2u, 0.0f}, p.groups_for({4, 4, 1}));
-        rec.dispatch(p, {gpu::Bind{"finer", &chain, gpu::Subresources{4, 1}, false, nearest}, gpu::Bind{"coarser", &level4}},
+        rec.dispatch(p,
+                     {gpu::Bind{"finer", &chain, gpu::Subresources{4, 1}, false, nearest},
+                      gpu::Bind{"coarser", &level4}},
                      Push{2u, 0.0f}, p.groups_for({1, 1, 1}));
     });
     // Level 2 is the mean of each 4x4 block; level 4 the mean of all (box filters of
@@ -88,13 +94,16 @@ TEST_F(Subresources, TheLayersOfAnArrayAreWrittenOneByOne) {
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(ctx(), cmd);
         for (std::uint32_t l = 0; l < layers; ++l)
-            rec.dispatch(p, {gpu::Bind{"finer", &unused}, gpu::Bind{"coarser", &array, gpu::Subresources{0, 1, l, 1}, true}},
+            rec.dispatch(p,
+                         {gpu::Bind{"finer", &unused},
+                          gpu::Bind{"coarser", &array, gpu::Subresources{0, 1, l, 1}, true}},
                          Push{1u, float(l + 1)}, p.groups_for({8, 8, 1}));
     });
     const std::vector<std::byte> bytes = gpu::readback_image(ctx(), array);
     ASSERT_EQ(bytes.size(), std::size_t(8) * 8 * layers * 16);
     const float* f = reinterpret_cast<const float*>(bytes.data());
-    for (std::uint32_t l = 0; l < layers; ++l) EXPECT_EQ(f[std::size_t(l) * 8 * 8 * 4 + 5], float(l + 1)) << "layer " << l;
+    for (std::uint32_t l = 0; l < layers; ++l)
+        EXPECT_EQ(f[std::size_t(l) * 8 * 8 * 4 + 5], float(l + 1)) << "layer " << l;
 }
 
 TEST_F(Subresources, AStorageBindingOfAWholeChainOrARangeOutsideTheImageIsRefused) {
@@ -104,14 +113,18 @@ TEST_F(Subresources, AStorageBindingOfAWholeChainOrARangeOutsideTheImageIsRefuse
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(ctx(), cmd);
         whole = test::error_message_of([&] {
-            rec.dispatch(p, {gpu::Bind{"finer", &out}, gpu::Bind{"coarser", &chain}}, Push{1u, 0.0f}, {1, 1, 1});
+            rec.dispatch(p, {gpu::Bind{"finer", &out}, gpu::Bind{"coarser", &chain}},
+                         Push{1u, 0.0f}, {1, 1, 1});
         });
         outside = test::error_message_of([&] {
-            rec.dispatch(p, {gpu::Bind{"finer", &chain, gpu::Subresources{3, 1}}, gpu::Bind{"coarser", &out}},
-                         Push{0u, 0.0f}, {1, 1, 1});
+            rec.dispatch(
+                p,
+                {gpu::Bind{"finer", &chain, gpu::Subresources{3, 1}}, gpu::Bind{"coarser", &out}},
+                Push{0u, 0.0f}, {1, 1, 1});
         });
     });
-    EXPECT_THAT(whole, HasSubstr("storage image 'coarser' ('chain') must bind one mip level of its 3"));
+    EXPECT_THAT(whole,
+                HasSubstr("storage image 'coarser' ('chain') must bind one mip level of its 3"));
     EXPECT_THAT(outside, HasSubstr("image 'chain': mips 3+1"));
 }
 
@@ -142,11 +155,15 @@ TEST_F(Subresources, ADescriptorArrayBindsOneImagePerElementInOrder) {
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(ctx(), cmd);
         refused = test::error_message_of([&] {
-            rec.dispatch(p, {gpu::Bind{"layers", std::span<gpu::Image* const>(too_few)}, gpu::Bind{"sum", &out}},
+            rec.dispatch(p,
+                         {gpu::Bind{"layers", std::span<gpu::Image* const>(too_few)},
+                          gpu::Bind{"sum", &out}},
                          nullptr, 0, {1, 1, 1});
         });
-        rec.dispatch(p, {gpu::Bind{"layers", std::span<gpu::Image* const>(elements)}, gpu::Bind{"sum", &out}}, nullptr,
-                     0, p.groups_for({4, 4, 1}));
+        rec.dispatch(
+            p,
+            {gpu::Bind{"layers", std::span<gpu::Image* const>(elements)}, gpu::Bind{"sum", &out}},
+            nullptr, 0, p.groups_for({4, 4, 1}));
     });
     EXPECT_THAT(refused, HasSubstr("binding 'layers' is an array of 3 images; 2 given"));
     EXPECT_EQ(io::read_image_rgba(ctx(), out).at(3, 2)[0], 321.0f) << "1 + 10 x 2 + 100 x 3";

@@ -24,7 +24,9 @@ namespace {
 
 constexpr std::uint32_t k_width = 16, k_height = 9, k_spp = 96;
 
-double luminance(const float* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+double luminance(const float* p) {
+    return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+}
 
 struct SkyCase {
     const char* scene;
@@ -38,8 +40,8 @@ struct SkyCase {
 
 // What one case measured, for its assertions and the printed table.
 struct SkyMeasurement {
-    glm::dvec3 channel_ratio{1.0};       // mean GPU / mean reference, per channel
-    glm::dvec3 channel_noise{0.0};       // standard error of that ratio from the reference
+    glm::dvec3 channel_ratio{1.0};         // mean GPU / mean reference, per channel
+    glm::dvec3 channel_noise{0.0};         // standard error of that ratio from the reference
     glm::dvec3 tables_channel_ratio{1.0};  // the same for the sky from the 3D tables
     compare::CompareResult compare;
 };
@@ -72,7 +74,8 @@ protected:
                 g += marched.pixels[i * 4 + c];
                 t += tables.pixels[i * 4 + c];
                 r += ref.radiance.pixels[i * 4 + c];
-                var += double(ref.standard_error.pixels[i * 4 + c]) * ref.standard_error.pixels[i * 4 + c];
+                var += double(ref.standard_error.pixels[i * 4 + c]) *
+                       ref.standard_error.pixels[i * 4 + c];
             }
             m.channel_ratio[c] = g / r;
             m.tables_channel_ratio[c] = t / r;
@@ -81,12 +84,13 @@ protected:
         compare::CompareOptions co;
         co.reference_stderr = &ref.standard_error;
         m.compare = compare::compare_images(marched, ref.radiance, co);
-        std::printf("%-30s GPU/ref R %.3f G %.3f B %.3f (noise %.3f)  tables R %.3f G %.3f B %.3f  "
-                    "PSNR %.1f dB  mean rel %.3f  reference %.1f s\n",
-                    name, m.channel_ratio.r, m.channel_ratio.g, m.channel_ratio.b,
-                    std::max({m.channel_noise.r, m.channel_noise.g, m.channel_noise.b}),
-                    m.tables_channel_ratio.r, m.tables_channel_ratio.g, m.tables_channel_ratio.b,
-                    m.compare.psnr_db, m.compare.mean_rel_error, ref.seconds);
+        std::printf(
+            "%-30s GPU/ref R %.3f G %.3f B %.3f (noise %.3f)  tables R %.3f G %.3f B %.3f  "
+            "PSNR %.1f dB  mean rel %.3f  reference %.1f s\n",
+            name, m.channel_ratio.r, m.channel_ratio.g, m.channel_ratio.b,
+            std::max({m.channel_noise.r, m.channel_noise.g, m.channel_noise.b}),
+            m.tables_channel_ratio.r, m.tables_channel_ratio.g, m.tables_channel_ratio.b,
+            m.compare.psnr_db, m.compare.mean_rel_error, ref.seconds);
         // Row profile: the horizon is where the sky's approximations show first.
         for (std::uint32_t y = 0; y < k_height; ++y) {
             double g = 0.0, r = 0.0;
@@ -100,19 +104,23 @@ protected:
     }
 };
 
-class SkyVsReference : public SkyVsReferenceTables, public ::testing::WithParamInterface<SkyCase> {};
+class SkyVsReference : public SkyVsReferenceTables,
+                       public ::testing::WithParamInterface<SkyCase> {};
 
 TEST_P(SkyVsReference, MatchesThePathTracedAtmosphere) {
     const SkyCase& k = GetParam();
     const SkyMeasurement m = measure(k.scene);
     for (int c = 0; c < 3; ++c)
-        EXPECT_LT(std::abs(m.channel_ratio[c] - 1.0), k.max_channel_error + 4.0 * m.channel_noise[c])
+        EXPECT_LT(std::abs(m.channel_ratio[c] - 1.0),
+                  k.max_channel_error + 4.0 * m.channel_noise[c])
             << "channel " << c;
     EXPECT_GT(m.compare.psnr_db, k.min_psnr_db) << compare::format_compare_summary(m.compare);
-    EXPECT_LT(m.compare.mean_rel_error, k.max_mean_rel) << compare::format_compare_summary(m.compare);
+    EXPECT_LT(m.compare.mean_rel_error, k.max_mean_rel)
+        << compare::format_compare_summary(m.compare);
     EXPECT_EQ(m.compare.nonfinite_a, 0u);
     if (k.march_beats_tables) {
-        EXPECT_GT(std::abs(m.tables_channel_ratio.r - 1.0), 2.0 * std::abs(m.channel_ratio.r - 1.0));
+        EXPECT_GT(std::abs(m.tables_channel_ratio.r - 1.0),
+                  2.0 * std::abs(m.channel_ratio.r - 1.0));
     }
 }
 

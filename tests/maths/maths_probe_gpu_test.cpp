@@ -31,8 +31,10 @@ TEST_F(MathsProbe, GpuMatchesCpu) {
                       20.0f * u(rng),                     // origin height
                       0.1f + 9999.9f * u(rng) * u(rng));  // length / view distance
     auto& ctx = test::gpu_context();
-    gpu::Buffer in = gpu::Buffer::create(ctx, "probe in", n * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    gpu::Buffer out = gpu::Buffer::create(ctx, "probe out", n * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    gpu::Buffer in =
+        gpu::Buffer::create(ctx, "probe in", n * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    gpu::Buffer out =
+        gpu::Buffer::create(ctx, "probe out", n * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     gpu::upload_buffer(ctx, in, gpu::as_bytes_of(inputs));
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         gpu::Recorder rec(ctx, cmd);
@@ -52,7 +54,8 @@ TEST_F(MathsProbe, GpuMatchesCpu) {
         const glm::vec4 v = inputs[i];
         const float phase = hg_phase(v.x, v.y);
         const vec3 dir(std::sqrt(std::max(1.0f - v.x * v.x, 0.0f)), v.x, 0.0f);
-        const float tau = height_fog_optical_depth(vec3(0.0f, v.z, 0.0f), dir, v.w, 0.02f, 0.1f, 5.0f);
+        const float tau =
+            height_fog_optical_depth(vec3(0.0f, v.z, 0.0f), dir, v.w, 0.02f, 0.1f, 5.0f);
         const float z01 = froxel_z01_from_depth(fp, v.w);
         float L = 0.0f, T = 1.0f;
         integrate_step(1.0f, std::abs(v.y), v.w, L, T);

@@ -30,7 +30,8 @@ struct AtmosphereCpu {
         const float x = clamp(uv.x * w - 0.5f, 0.0f, w - 1.0f);
         const float y = clamp(uv.y * h - 0.5f, 0.0f, h - 1.0f);
         const auto x0 = std::uint32_t(x), y0 = std::uint32_t(y);
-        const std::uint32_t x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
+        const std::uint32_t x1 = std::min(x0 + 1, img.width - 1),
+                            y1 = std::min(y0 + 1, img.height - 1);
         const float fx = x - float(x0), fy = y - float(y0);
         auto at = [&](std::uint32_t i, std::uint32_t j) {
             const float* p = img.at(i, j);
@@ -61,9 +62,12 @@ struct AtmosphereCpu {
     bool shadows = true;  // false: aerial perspective as if nothing shadowed the air
     float br_cascade_texel(ivec3 t) const {
         const auto res = std::size_t(sky.cascade_params.x);
-        return (*cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
+        return (
+            *cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
     }
-    vec3 br_multiple_scattering_lut(vec2 uv) const { return bilinear(*multiple_scattering_table, uv); }
+    vec3 br_multiple_scattering_lut(vec2 uv) const {
+        return bilinear(*multiple_scattering_table, uv);
+    }
     vec3 br_sky_irradiance_lut(vec2 uv) const { return bilinear(*sky_irradiance_table, uv); }
     void br_scattering_lut(vec3 uvw, vec3& rayleigh, vec3& mie, vec3& multiple) const {
         rayleigh = trilinear(*rayleigh_table, uvw);
@@ -87,7 +91,9 @@ struct AtmosphereCpu {
     }
 
 #include "shared/sky_pass_body.h"
-    float br_light_visibility(vec3 p) { return shadows ? sky_cascade_visibility(p) : 1.0f; }
+    float br_light_visibility(vec3 p) {
+        return shadows ? sky_cascade_visibility(p) : 1.0f;
+    }
 #define BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT
 #define BR_ATMOSPHERE_SCATTERING_LUT
 #define BR_ATMOSPHERE_AERIAL_PERSPECTIVE
@@ -109,7 +115,8 @@ struct GpuAtmosphereTables {
         const std::size_t n = std::size_t(BR_SCATTERING_LUT_MU_S_SIZE) * BR_SCATTERING_LUT_MU_SIZE *
                               BR_SCATTERING_LUT_R_SIZE;
         auto decode3d = [&](gpu::Image& image) {
-            return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx, image), n);
+            return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx, image),
+                                     n);
         };
         rayleigh = decode3d(set.rayleigh);
         mie = decode3d(set.mie);
@@ -122,7 +129,8 @@ struct GpuAtmosphereTables {
         cpu.rayleigh_table = &rayleigh;
         cpu.mie_table = &mie;
         cpu.multiple_table = &multiple;
-        cpu.table_size = uvec3(BR_SCATTERING_LUT_MU_S_SIZE, BR_SCATTERING_LUT_MU_SIZE, BR_SCATTERING_LUT_R_SIZE);
+        cpu.table_size =
+            uvec3(BR_SCATTERING_LUT_MU_S_SIZE, BR_SCATTERING_LUT_MU_SIZE, BR_SCATTERING_LUT_R_SIZE);
     }
 };
 

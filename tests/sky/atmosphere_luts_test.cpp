@@ -30,7 +30,8 @@ protected:
 
 float max_rel(glm::vec3 a, glm::vec3 b, float floor) {
     float m = 0.0f;
-    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(a[c] - b[c]) / std::max(std::abs(b[c]), floor));
+    for (int c = 0; c < 3; ++c)
+        m = std::max(m, std::abs(a[c] - b[c]) / std::max(std::abs(b[c]), floor));
     return m;
 }
 
@@ -99,10 +100,11 @@ TEST_F(AtmosphereLutsTest, ScatteringTablesMatchTheSharedCode) {
 
     // The 3D tables, read slice by slice through a buffer; every 29th texel is checked
     // (the CPU evaluation of all 131072 would take a minute).
-    const std::size_t n = std::size_t(shd::BR_SCATTERING_LUT_MU_S_SIZE) * shd::BR_SCATTERING_LUT_MU_SIZE *
-                          shd::BR_SCATTERING_LUT_R_SIZE;
+    const std::size_t n = std::size_t(shd::BR_SCATTERING_LUT_MU_S_SIZE) *
+                          shd::BR_SCATTERING_LUT_MU_SIZE * shd::BR_SCATTERING_LUT_R_SIZE;
     auto decode3d = [&](gpu::Image& image) {
-        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx(), image), n);
+        return io::decode_texels(VK_FORMAT_R16G16B16A16_SFLOAT, gpu::readback_image(ctx(), image),
+                                 n);
     };
     const auto rayleigh = decode3d(set.rayleigh);
     const auto mie = decode3d(set.mie);
@@ -156,15 +158,16 @@ TEST_F(AtmosphereLutsTest, ScatteringTablesMatchTheSharedCode) {
     for (std::uint32_t y = 0; y < irradiance.height; ++y)
         for (std::uint32_t x = 0; x < irradiance.width; ++x) {
             const glm::vec2 uv((x + 0.5f) / irradiance.width, (y + 0.5f) / irradiance.height);
-            const glm::vec3 want = cpu.atmosphere_sky_irradiance_texel(luts.params(), uv,
-                                                                       q.sky_irradiance_azimuths);
+            const glm::vec3 want =
+                cpu.atmosphere_sky_irradiance_texel(luts.params(), uv, q.sky_irradiance_azimuths);
             const float* g = irradiance.at(x, y);
             worst_e = std::max(worst_e, max_rel(glm::vec3(g[0], g[1], g[2]), want, e_floor));
         }
     EXPECT_LT(worst_e, 2e-3f) << "sky irradiance";
-    std::printf("multiple scattering %.2e, rayleigh %.2e, mie %.2e, orders 2+ %.2e, "
-                "irradiance %.2e\n",
-                worst, worst_r, worst_m, worst_o, worst_e);
+    std::printf(
+        "multiple scattering %.2e, rayleigh %.2e, mie %.2e, orders 2+ %.2e, "
+        "irradiance %.2e\n",
+        worst, worst_r, worst_m, worst_o, worst_e);
 }
 
 // Time slicing: a few r-slices per frame builds the same tables, and the set in use does
@@ -225,7 +228,7 @@ TEST_F(SkyIrradianceTest, MatchesTheBruteForceOrdersWithinTheApproximationsError
     for (std::uint32_t x = 0; x < gpu.width; x += 4) {
         const float u = (x + 0.5f) / gpu.width;
         const float mu_s = -0.2f + 1.2f * shd::atmosphere_unit_range_from_texture_coord(
-                                             u, float(shd::BR_SKY_IRRADIANCE_LUT_WIDTH));
+                                              u, float(shd::BR_SKY_IRRADIANCE_LUT_WIDTH));
         if (mu_s < 0.05f) continue;  // twilight: tiny values, relative error meaningless
         const glm::dvec3 want = ms.sky_irradiance(earth.bottom_radius_m, mu_s, ms.max_order());
         const float* g = gpu.at(x, 0);
@@ -273,20 +276,22 @@ TEST_F(AtmosphereLutsTest, EnergyIsConservedWithoutAbsorption) {
     const shd::AtmosphereParams& atm = luts.params();
     const float R = atm.radii.x, Rt = atm.radii.y;
     const glm::vec3 direct = cpu.atmosphere_transmittance_to_top(atm, R, 1.0f);
-    const glm::vec3 sky =
-        shd::AtmosphereCpu::bilinear(tables.sky_irradiance, shd::atmosphere_sky_irradiance_uv(atm, R, 1.0f));
+    const glm::vec3 sky = shd::AtmosphereCpu::bilinear(
+        tables.sky_irradiance, shd::atmosphere_sky_irradiance_uv(atm, R, 1.0f));
     // E_up: the sun at the zenith makes the radiance independent of the azimuth; midpoint
     // rule in mu over [-1, 0] with 256 nodes (the horizon's kink is resolved to 0.2%).
     glm::vec3 up(0.0f);
     constexpr int k_nodes = 256;
     for (int i = 0; i < k_nodes; ++i) {
         const float mu = -(float(i) + 0.5f) / float(k_nodes);
-        up += cpu.atmosphere_sky_radiance(atm, Rt, mu, 1.0f, mu) * (-mu) * (shd::BR_TWO_PI / k_nodes);
+        up +=
+            cpu.atmosphere_sky_radiance(atm, Rt, mu, 1.0f, mu) * (-mu) * (shd::BR_TWO_PI / k_nodes);
     }
     const glm::vec3 total = direct + sky + up;
-    std::printf("energy at mu_s = 1, no absorption (GPU tables): direct %.5f + sky %.5f + up %.5f = "
-                "%.4f (blue); red %.4f, green %.4f\n",
-                direct.b, sky.b, up.b, total.b, total.r, total.g);
+    std::printf(
+        "energy at mu_s = 1, no absorption (GPU tables): direct %.5f + sky %.5f + up %.5f = "
+        "%.4f (blue); red %.4f, green %.4f\n",
+        direct.b, sky.b, up.b, total.b, total.r, total.g);
     for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(total[c], 1.0f, 0.02f) << c;
     }

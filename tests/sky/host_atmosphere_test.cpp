@@ -29,10 +29,15 @@ struct HostAtmosphereCpu {
     GpuPointLight br_point_light(uint i) const { return data->lights[i]; }
     float br_cascade_texel(ivec3 t) const {
         const auto res = std::size_t(frame.cascade_params.x);
-        return (*cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
+        return (
+            *cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
     }
-    vec3 br_transmittance_lut(vec2 uv) const { return AtmosphereCpu::bilinear(*transmittance_table, uv); }
-    vec3 br_sky_irradiance_lut(vec2 uv) const { return AtmosphereCpu::bilinear(*irradiance_table, uv); }
+    vec3 br_transmittance_lut(vec2 uv) const {
+        return AtmosphereCpu::bilinear(*transmittance_table, uv);
+    }
+    vec3 br_sky_irradiance_lut(vec2 uv) const {
+        return AtmosphereCpu::bilinear(*irradiance_table, uv);
+    }
     AtmosphereParams br_atmosphere() const { return atmosphere_params; }
 
 #define BR_HOST_ATMOSPHERE
@@ -119,7 +124,8 @@ void expect_lighting_matches_shared_code(HostAtmosphereTest& t, const Scene& sce
             glm::vec3 origin, dir;
             cpu.camera_ray(glm::vec2(x, y), origin, dir);
             const float view_depth = cpu.frame.camera_position.w / d;
-            const glm::vec3 p = origin + dir * (view_depth / glm::dot(dir, glm::vec3(cpu.frame.camera_forward)));
+            const glm::vec3 p =
+                origin + dir * (view_depth / glm::dot(dir, glm::vec3(cpu.frame.camera_forward)));
             const glm::vec3 n(normal.at(x, y)[0], normal.at(x, y)[1], normal.at(x, y)[2]);
             const glm::vec3 a(albedo.at(x, y)[0], albedo.at(x, y)[1], albedo.at(x, y)[2]);
             const glm::vec3 want = cpu.shade_surface(p, n, a, view_depth);
@@ -127,7 +133,8 @@ void expect_lighting_matches_shared_code(HostAtmosphereTest& t, const Scene& sce
             // key light reaching the ground (by night the moon's ~0.02 cd/m^2).
             const float floor = 1e-3f * std::max(want[1], 1e-6f);
             for (int c = 0; c < 3; ++c)
-                worst = std::max(worst, std::abs(gpu.at(x, y)[c] - want[c]) / std::max(want[c], floor));
+                worst =
+                    std::max(worst, std::abs(gpu.at(x, y)[c] - want[c]) / std::max(want[c], floor));
         }
     EXPECT_GT(opaque, gpu.pixel_count() / 3);
     EXPECT_LT(worst, 2.5e-3f);
@@ -175,8 +182,8 @@ TEST_F(HostAtmosphereTest, TheMoonLightsAndShadowsTheNight) {
     const glm::vec3 m = glm::normalize(scene.moon.direction);
     const glm::vec3 T = cpu.atmosphere_transmittance_to_sun(atm, atm.radii.x + 2.0f, m.y);
     const float direct = 0.5f / shd::BR_PI * scene.moon.illuminance_lux * T.g * m.y;
-    std::printf("moonlit ground %.4g cd/m^2 (green), direct moon term %.4g: ratio %.3f\n", g[1], direct,
-                g[1] / direct);
+    std::printf("moonlit ground %.4g cd/m^2 (green), direct moon term %.4g: ratio %.3f\n", g[1],
+                direct, g[1] / direct);
     EXPECT_GT(g[1], 1.0f * direct);
     EXPECT_LT(g[1], 1.4f * direct);
 }

@@ -42,7 +42,9 @@ Scene sky_scene(const char* name) {
     return s;
 }
 
-float luminance(const float* p) { return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2]; }
+float luminance(const float* p) {
+    return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
+}
 
 // GPU and CPU evaluate the sky on the same tables (and, marched, the same cascades); they
 // differ by float rounding, lavapipe's 8-bit filter weights (2e-3, as for the tables) and
@@ -84,7 +86,8 @@ void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering sca
             const glm::vec3 p = glm::vec3(k.camera_position), l = glm::vec3(k.sun_direction),
                             e = glm::vec3(k.sun_illuminance);
             const glm::vec3 want =
-                marched ? cpu.atmosphere_sky_seen_from_marched(atm, p, dir, l, e, k.sun_direction.w, steps, true)
+                marched ? cpu.atmosphere_sky_seen_from_marched(atm, p, dir, l, e, k.sun_direction.w,
+                                                               steps, true)
                         : cpu.atmosphere_sky_seen_from(atm, p, dir, l, e, k.sun_direction.w);
             for (int c = 0; c < 3; ++c)
                 worst = std::max(worst, std::abs(got[c] - want[c]) / std::max(want[c], 1e-3f));
@@ -92,8 +95,8 @@ void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering sca
     EXPECT_GT(sky, 48u * 27u / 2);
     EXPECT_GT(opaque, 0u);
     EXPECT_LT(worst, 2.5e-3f);
-    std::printf("sky pass (%s) vs shared code: %.2e (%zu sky pixels)\n", marched ? "marched" : "tables",
-                worst, sky);
+    std::printf("sky pass (%s) vs shared code: %.2e (%zu sky pixels)\n",
+                marched ? "marched" : "tables", worst, sky);
 }
 
 TEST_F(SkyPassTest, MarchedSkyMatchesTheSharedCodeOnTheCpu) {
@@ -158,7 +161,8 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
     // Look toward the sun's azimuth so its forward Mie lobe would light the air in front,
     // at a ridge 300 m away across the view (a box turned to face the camera), 60 m tall:
     // with the sun 5 degrees up its shadow reaches 690 m back, past the camera.
-    const glm::vec3 sun_flat = glm::normalize(glm::vec3(scene.sun.direction.x, 0.0f, scene.sun.direction.z));
+    const glm::vec3 sun_flat =
+        glm::normalize(glm::vec3(scene.sun.direction.x, 0.0f, scene.sun.direction.z));
     SdfPrimitive mountain;
     mountain.center = sun_flat * 300.0f;  // y = 0: the ridge rises 60 m
     mountain.half_extents = {40.0f, 60.0f, 1000.0f};
@@ -189,7 +193,8 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
             if (depth <= 0.0f) continue;
             ++opaque;
             const glm::vec3 dir = shd::sky_view_direction(cpu.sky, glm::vec2(x, y));
-            const float t = cpu.sky.camera_forward.w / depth / glm::dot(dir, glm::vec3(cpu.sky.camera_forward));
+            const float t =
+                cpu.sky.camera_forward.w / depth / glm::dot(dir, glm::vec3(cpu.sky.camera_forward));
             glm::vec3 T;
             cpu.shadows = true;
             const glm::vec3 in = cpu.atmosphere_aerial_perspective(
@@ -238,13 +243,20 @@ TEST_F(SkyPassTest, AwkwardObserversAndSunsRenderFinite) {
         glm::vec3 target;  // relative to the camera
     };
     const Case cases[] = {
-        {"above the atmosphere, looking down", 100000.0f, {0.17f, 0.94f, -0.3f}, {0.0f, -60.0f, -100.0f}},
-        {"above the atmosphere, looking up", 100000.0f, {0.17f, 0.94f, -0.3f}, {0.0f, 100.0f, -60.0f}},
+        {"above the atmosphere, looking down",
+         100000.0f,
+         {0.17f, 0.94f, -0.3f},
+         {0.0f, -60.0f, -100.0f}},
+        {"above the atmosphere, looking up",
+         100000.0f,
+         {0.17f, 0.94f, -0.3f},
+         {0.0f, 100.0f, -60.0f}},
         {"underground", -500.0f, {0.17f, 0.94f, -0.3f}, {0.0f, 0.0f, -100.0f}},
         {"sun far below the horizon", 0.0f, {0.3f, -0.87f, -0.4f}, {0.0f, 20.0f, -100.0f}},
     };
     for (const Case& c : cases) {
-        for (auto scattering : {HostScene::SkyScattering::marched, HostScene::SkyScattering::tables}) {
+        for (auto scattering :
+             {HostScene::SkyScattering::marched, HostScene::SkyScattering::tables}) {
             // The tables' own handling of observers above the atmosphere; the rest is shared.
             if (scattering == HostScene::SkyScattering::tables && c.altitude_m < 60000.0f) continue;
             Scene s = sky_scene("atmosphere_noon.json");
@@ -261,7 +273,8 @@ TEST_F(SkyPassTest, AwkwardObserversAndSunsRenderFinite) {
             }
             const bool marched = scattering == HostScene::SkyScattering::marched;
             const double mean = sum / double(f.color.pixel_count() * 3);
-            std::printf("%-36s %-7s mean radiance %.4g\n", c.what, marched ? "marched" : "tables", mean);
+            std::printf("%-36s %-7s mean radiance %.4g\n", c.what, marched ? "marched" : "tables",
+                        mean);
             if (c.sun.y < -0.5f) {
                 EXPECT_LT(mean, 1e-2) << c.what;  // no direct or first-order light at all
             }

@@ -21,9 +21,9 @@ TempDir::~TempDir() {
 void TempDirTest::SetUp() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::random_device rd;
-    dir_ = std::filesystem::temp_directory_path() /
-           ("brume_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(rd()));
+    dir_ =
+        std::filesystem::temp_directory_path() / ("brume_" + std::string(info->test_suite_name()) +
+                                                  "_" + info->name() + "_" + std::to_string(rd()));
     std::filesystem::create_directories(dir_);
 }
 

@@ -52,7 +52,9 @@ std::vector<std::string> split_list(const std::string& s) {
 
 std::atomic<bool> g_interrupted{false};
 
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
+extern "C" void on_sigint(int) {
+    g_interrupted.store(true);
+}
 
 std::string format_duration(double s) {
     if (!std::isfinite(s)) return "?";
@@ -71,8 +73,8 @@ int run_reference(const ReferenceArgs& a) {
     const brume::Scene scene = a.scene_path.empty() ? brume::scene::default_scene()
                                                     : brume::scene::load_scene_file(a.scene_path);
     brume::reference::Options options;
-    options.mode = a.mode == "multiple" ? brume::reference::Mode::multiple
-                                        : brume::reference::Mode::single;
+    options.mode =
+        a.mode == "multiple" ? brume::reference::Mode::multiple : brume::reference::Mode::single;
     options.spp = a.spp;
     options.width = a.width;
     options.height = a.height;
@@ -83,11 +85,11 @@ int run_reference(const ReferenceArgs& a) {
     options.on_progress = [tty](const brume::reference::Progress& p) {
         constexpr int bar = 30;
         const int filled = static_cast<int>(p.fraction * bar + 0.5);
-        std::fprintf(stderr, "%s[%s%s] %5.1f%%  %u/%u spp  %s elapsed, %s left%s",
-                     tty ? "\r" : "", std::string(filled, '#').c_str(),
-                     std::string(bar - filled, '.').c_str(), 100.0 * p.fraction, p.samples_done,
-                     p.samples_total, format_duration(p.elapsed_s).c_str(),
-                     format_duration(p.remaining_s).c_str(), tty ? "   " : "\n");
+        std::fprintf(stderr, "%s[%s%s] %5.1f%%  %u/%u spp  %s elapsed, %s left%s", tty ? "\r" : "",
+                     std::string(filled, '#').c_str(), std::string(bar - filled, '.').c_str(),
+                     100.0 * p.fraction, p.samples_done, p.samples_total,
+                     format_duration(p.elapsed_s).c_str(), format_duration(p.remaining_s).c_str(),
+                     tty ? "   " : "\n");
         std::fflush(stderr);
     };
     brume::reference::check_supported(scene);
@@ -123,9 +125,10 @@ int run_reference(const ReferenceArgs& a) {
                              result.cancelled ? " (interrupted: wrote the image so far)" : "");
     if (result.truncated_paths)
         std::cout << fmt::format("{} paths were cut at the bounce limit\n", result.truncated_paths);
-    std::cout << fmt::format("wrote reference.exr, reference_stderr.exr, reference.png, "
-                             "reference.json to {}\n",
-                             a.out_dir);
+    std::cout << fmt::format(
+        "wrote reference.exr, reference_stderr.exr, reference.png, "
+        "reference.json to {}\n",
+        a.out_dir);
     if (png.nonfinite_pixels) {
         std::cerr << fmt::format("error: {} pixels are NaN or infinite\n", png.nonfinite_pixels);
         return 3;
@@ -182,7 +185,8 @@ int main(int argc, char** argv) {
     auto* render = app.add_subcommand("render", "render a scene to EXR + PNG with a timing table");
     std::string scene_path, out_dir = "out", aov_list, quality;
     std::uint32_t width = 0, height = 0, frames = 0;
-    render->add_option("scene", scene_path, "scene file (JSON); the embedded default scene if omitted");
+    render->add_option("scene", scene_path,
+                       "scene file (JSON); the embedded default scene if omitted");
     render->add_option("--out", out_dir, "output folder")->capture_default_str();
     render->add_option("--width", width, "image width in pixels (overrides the scene)");
     render->add_option("--height", height, "image height in pixels (overrides the scene)");
@@ -205,8 +209,10 @@ int main(int argc, char** argv) {
     reference->add_option("--spp", ref.spp, "samples per pixel")
         ->capture_default_str()
         ->check(CLI::Range(1u, 1u << 20));
-    reference->add_option("--mode", ref.mode, "single: the real-time light model, exactly; "
-                                              "multiple: volumetric path tracing")
+    reference
+        ->add_option("--mode", ref.mode,
+                     "single: the real-time light model, exactly; "
+                     "multiple: volumetric path tracing")
         ->capture_default_str()
         ->check(CLI::IsMember({"single", "multiple"}));
     reference->add_option("--width", ref.width, "image width (default: the scene's)")
@@ -239,8 +245,9 @@ int main(int argc, char** argv) {
     compare->add_option("--max-rel", max_rel, "fail above this mean relative luminance error");
     compare->add_option("--max-fraction", max_fraction,
                         "fail when more than this fraction of pixels exceed --threshold");
-    compare->add_option("--threshold", compare_options.threshold,
-                        "relative luminance error that counts a pixel as failing")
+    compare
+        ->add_option("--threshold", compare_options.threshold,
+                     "relative luminance error that counts a pixel as failing")
         ->capture_default_str();
     compare->add_option("--exposure", exposure,
                         "EV100 for the tonemapped images (default: B's mean luminance to 0.18)");
@@ -266,7 +273,8 @@ int main(int argc, char** argv) {
             ctx_options.validation = validation;
             auto ctx = brume::gpu::Context::create(ctx_options);
             const auto files = brume::dump_atmosphere_luts(*ctx, scene, dump_dir);
-            for (const auto& message : ctx->take_validation_messages()) std::cerr << message << "\n";
+            for (const auto& message : ctx->take_validation_messages())
+                std::cerr << message << "\n";
             std::cout << fmt::format("wrote {} files to {}\n", files.size(), dump_dir);
             return 0;
         }
@@ -280,8 +288,8 @@ int main(int argc, char** argv) {
                 noise = brume::io::read_exr(noise_path);
                 compare_options.reference_stderr = &noise;
             }
-            return brume::compare::run_compare_command(path_a, path_b, compare_out,
-                                                       compare_options, thresholds, std::cout);
+            return brume::compare::run_compare_command(path_a, path_b, compare_out, compare_options,
+                                                       thresholds, std::cout);
         }
 
         brume::RenderOptions options;
