@@ -14,9 +14,9 @@ set(allowed_context "froxel;atmosphere;core;gpu")
 # Tools.
 set(allowed_io "gpu")
 set(allowed_scene "io;core;gpu")
-# The demo host feeds the context as an engine does; it still hands tests the context's
-# features (context/volumetrics_state.h, froxel/, atmosphere/) for their CPU twins.
-set(allowed_demo "context;froxel;atmosphere;core;gpu;io;scene")
+# The demo host feeds the context through its public API (brume/volumetrics.h), as an
+# engine does; it records its own passes with the gpu layer.
+set(allowed_demo "core;gpu;io;scene")
 set(allowed_reference "demo;froxel;atmosphere;core;gpu;io;scene")
 set(allowed_compare "io;gpu")
 set(allowed_app "demo;reference;compare;context;atmosphere;core;gpu;io;scene")

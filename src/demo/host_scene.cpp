@@ -4,7 +4,7 @@
 
 #include "brume/error.h"
 #include "demo/host_passes.h"
-#include "context/volumetrics_state.h"
+#include "brume/scene_validate.h"
 #include "demo/host_state.h"
 #include "io/image_io.h"
 
@@ -100,13 +100,9 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     s.volumetrics = VolumetricsContext::create(desc);
     s.fog_volumes = scene.media.volumes;
     for (std::size_t i = 0; i < s.fog_volumes.size(); ++i)
-        froxel::validate_fog_volume(s.fog_volumes[i],
-                                    fmt::format("{}: fog volume {}", scene.source, i));
-    if (scene.media.height_fog.enabled || !scene.media.volumes.empty() ||
-        scene.atmosphere.enabled) {
-        ensure_froxel_volume(s.volumetrics->state());
-        s.froxels = s.volumetrics->state().froxels.get();
-    }
+        validate(s.fog_volumes[i], fmt::format("{}: fog volume {}", scene.source, i));
+    s.has_froxel_volume =
+        scene.media.height_fog.enabled || !scene.media.volumes.empty() || scene.atmosphere.enabled;
 }
 
 HostScene::~HostScene() = default;
@@ -146,7 +142,6 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
     if (s.scene.atmosphere.enabled) {
         tables = s.volumetrics->record_atmosphere(cmd, timer, s.scene.atmosphere, s.scene.sun,
                                                   s.scene.moon);
-        s.atmosphere_luts = s.volumetrics->state().atmosphere_luts.get();
     }
     {
         gpu::Recorder rec(*s.context, cmd, timer);
@@ -194,7 +189,6 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
     f.media.ground_luminance = s.scene.ground_luminance;
     s.volumetrics->set_options(s.options);
     s.volumetrics->record(f);
-    s.froxels = s.volumetrics->state().froxels.get();
     s.previous_camera = s.camera;
     s.has_previous = true;
 }
@@ -213,15 +207,15 @@ void HostScene::set_fog_brute_force(std::uint32_t steps) {
     state_->options.fog_brute_force_steps = steps;
 }
 void HostScene::set_fog_volumes(std::span<const MediumVolume> volumes) {
-    if (!state_->froxels)
+    if (!state_->has_froxel_volume)
         throw Error(
             "HostScene::set_fog_volumes: the scene has no froxel volume (give it fog, a "
             "volume or an atmosphere)");
-    if (volumes.size() > froxel::k_max_fog_volumes)
+    if (volumes.size() > SceneLimits::max_medium_volumes)
         throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(),
-                                froxel::k_max_fog_volumes));
+                                SceneLimits::max_medium_volumes));
     for (std::size_t i = 0; i < volumes.size(); ++i)
-        froxel::validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
+        validate(volumes[i], fmt::format("fog volume {}", i));
     state_->fog_volumes.assign(volumes.begin(), volumes.end());
 }
 void HostScene::set_sky_scattering(SkyScattering scattering) {
@@ -266,11 +260,13 @@ gpu::Image& HostScene::sun_visibility() {
     return state_->sun_visibility;
 }
 gpu::Image& HostScene::fog_in_scatter() {
-    if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no in-scatter AOV");
+    if (!state_->has_froxel_volume)
+        throw Error("the scene has no fog or atmosphere: no in-scatter AOV");
     return state_->volumetrics->fog_in_scatter();
 }
 gpu::Image& HostScene::fog_transmittance() {
-    if (!state_->froxels) throw Error("the scene has no fog or atmosphere: no transmittance AOV");
+    if (!state_->has_froxel_volume)
+        throw Error("the scene has no fog or atmosphere: no transmittance AOV");
     return state_->volumetrics->fog_transmittance();
 }
 

@@ -6,10 +6,8 @@
 
 #include <memory>
 
-#include "atmosphere/atmosphere_luts.h"
 #include "brume/host_scene.h"
 #include "brume/volumetrics.h"
-#include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
 #include "scene/terrain.h"
 #include "shared/host_scene.h"
@@ -59,9 +57,8 @@ struct HostSceneState {
     VolumetricsOptions options;
     std::vector<MediumVolume> fog_volumes;  // the list each frame hands the context
     std::uint64_t frame_number = 0;         // recorded frames (the context's ring)
-    // The context's features, for tests and AOVs (null until it has them).
-    atmosphere::AtmosphereLuts* atmosphere_luts = nullptr;
-    froxel::FroxelVolume* froxels = nullptr;
+    // Whether the scene has fog or an atmosphere: a froxel volume to hand fog volumes to.
+    bool has_froxel_volume = false;
     // The last frame's cascades as the context was given them.
     ShadowCascades shadow_cascades;
 

@@ -8,6 +8,7 @@
 
 #include "brume/error.h"
 #include "brume/host_scene.h"
+#include "context/volumetrics_state.h"
 #include "demo/host_state.h"
 #include "scene/scene_file.h"
 #include "support/gpu_fixture.h"
@@ -156,7 +157,7 @@ TEST_F(FroxelApi, CullingNeverDropsAVolumeThatTouchesAFroxel) {
     }
     HostScene host(ctx(), s, s.output.width, s.output.height);
     test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
-    froxel::FroxelVolume& fv = *host.state().froxels;
+    froxel::FroxelVolume& fv = *host.state().volumetrics->state().froxels;
     shd::FroxelConstants k = fv.constants();
     std::vector<shd::GpuFogVolume> volumes;
     for (const auto& v : s.media.volumes) volumes.push_back(froxel::make_gpu_fog_volume(v));

@@ -93,7 +93,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     }
     test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
     auto& st = host.state();
-    froxel::FroxelVolume& fv = *st.froxels;
+    froxel::FroxelVolume& fv = *st.volumetrics->state().froxels;
     const glm::uvec3 grid = fv.grid();
     shd::FroxelCpu cpu;
     cpu.froxel = fv.constants();

@@ -9,6 +9,7 @@
 #include "brume/host_scene.h"
 #include "compare/image_compare.h"
 #include "froxel/froxel_cpu.h"
+#include "context/volumetrics_state.h"
 #include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "reference/reference_renderer.h"
@@ -71,7 +72,7 @@ TEST_F(FroxelPhysics, ConstantAmbientGivesAlbedoTimesOneMinusTransmittance) {
     s.media.volumes = {box, sphere};
     HostScene host(ctx(), s, s.output.width, s.output.height);
     const io::ImageRGBA32F image = render(host);
-    froxel::FroxelVolume& fv = *host.state().froxels;
+    froxel::FroxelVolume& fv = *host.state().volumetrics->state().froxels;
     const shd::Volume4 L = shd::read_volume(ctx(), fv.integrated_scatter());
     const shd::Volume4 T = shd::read_volume(ctx(), fv.integrated_transmittance());
     const float pre = fv.constants().exposure.x;
@@ -131,7 +132,7 @@ TEST_F(FroxelPhysics, HeightFogTransmittanceMatchesTheClosedFormPerPixel) {
     io::ImageRGBA32F fogged;
     for (std::uint32_t frame = 0; frame < 24; ++frame) fogged = render(host, frame);
     const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host.depth());
-    froxel::FroxelVolume& fv = *host.state().froxels;
+    froxel::FroxelVolume& fv = *host.state().volumetrics->state().froxels;
     const shd::FroxelConstants k = fv.constants();
     double sum_err = 0.0, signed_wall = 0.0, signed_sky = 0.0;
     float worst = 0.0f;

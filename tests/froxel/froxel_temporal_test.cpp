@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "brume/host_scene.h"
+#include "context/volumetrics_state.h"
 #include "demo/host_state.h"
 #include "compare/image_compare.h"
 #include "io/gpu_readback.h"
@@ -112,7 +113,7 @@ TEST_F(FroxelTemporal, AMovingLightLeavesNoTrail) {
     for (std::uint32_t f = 0; f < 12; ++f) render(always, f);
     std::vector<shd::GpuPointLight> lights = host.state().data.lights;
     lights[0].position_range = glm::vec4(moved_to, lights[0].position_range.w);
-    host.state().froxels->set_point_lights(lights);
+    host.state().volumetrics->state().froxels->set_point_lights(lights);
     const io::ImageRGBA32F moved = render(host, 12);
     const io::ImageRGBA32F want = render(always, 12);
     // The lamp's old place on screen: the brightest pixel before the move.
@@ -207,12 +208,12 @@ TEST_F(FroxelTemporal, NonFiniteInputNeverReachesTheHistory) {
     lights[0].intensity = glm::vec4(INFINITY, NAN, 3e38f, 0.0f);
     lights.push_back(sane[0]);
     lights[1].position_range = glm::vec4(NAN, 2.0f, -6.0f, 5.0f);
-    host.state().froxels->set_point_lights(lights);
+    host.state().volumetrics->state().froxels->set_point_lights(lights);
     for (std::uint32_t f = 4; f < 8; ++f) {
         const io::ImageRGBA32F img = render(host, f);
         for (float v : img.pixels) ASSERT_TRUE(std::isfinite(v)) << "frame " << f;
     }
-    host.state().froxels->set_point_lights(sane);
+    host.state().volumetrics->state().froxels->set_point_lights(sane);
     for (std::uint32_t f = 8; f < 12; ++f) {
         const io::ImageRGBA32F img = render(host, f);
         for (float v : img.pixels) ASSERT_TRUE(std::isfinite(v)) << "frame " << f;

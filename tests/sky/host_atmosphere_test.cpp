@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "brume/host_scene.h"
+#include "context/volumetrics_state.h"
 #include "demo/host_state.h"
 #include "io/gpu_readback.h"
 #include "scene/scene_file.h"
@@ -100,7 +101,7 @@ void expect_lighting_matches_shared_code(HostAtmosphereTest& t, const Scene& sce
     std::unique_ptr<HostScene> host;
     const io::ImageRGBA32F gpu = t.render(scene, host);
     auto& st = host->state();
-    auto& luts = st.atmosphere_luts->current();
+    auto& luts = st.volumetrics->state().atmosphere_luts->current();
     const io::ImageRGBA32F depth = io::read_image_rgba(ctx, host->depth());
     const io::ImageRGBA32F normal = io::read_image_rgba(ctx, host->normal());
     const io::ImageRGBA32F albedo = io::read_image_rgba(ctx, host->albedo());
@@ -109,7 +110,7 @@ void expect_lighting_matches_shared_code(HostAtmosphereTest& t, const Scene& sce
     const io::ImageRGBA32F irradiance = io::read_image_rgba(ctx, luts.sky_irradiance);
     shd::HostAtmosphereCpu cpu;
     cpu.frame = st.constants;
-    cpu.atmosphere_params = st.atmosphere_luts->params();
+    cpu.atmosphere_params = st.volumetrics->state().atmosphere_luts->params();
     cpu.data = &st.data;
     cpu.cascade_texels = &cascades;
     cpu.transmittance_table = &transmittance;
@@ -174,9 +175,9 @@ TEST_F(HostAtmosphereTest, TheMoonLightsAndShadowsTheNight) {
     // The ground just below the camera, far from the block's shadow.
     const float* g = color.at(24, 26);
     ASSERT_GT(vis.at(24, 26), 0.99f);
-    const shd::AtmosphereParams& atm = host->state().atmosphere_luts->params();
-    const io::ImageRGBA32F transmittance =
-        io::read_image_rgba(ctx(), host->state().atmosphere_luts->current().transmittance);
+    const shd::AtmosphereParams& atm = host->state().volumetrics->state().atmosphere_luts->params();
+    const io::ImageRGBA32F transmittance = io::read_image_rgba(
+        ctx(), host->state().volumetrics->state().atmosphere_luts->current().transmittance);
     shd::AtmosphereCpu cpu;
     cpu.transmittance_table = &transmittance;
     const glm::vec3 m = glm::normalize(scene.moon.direction);

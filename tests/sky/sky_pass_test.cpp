@@ -60,7 +60,7 @@ void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering sca
     auto f = t.render(scene, 48, 27, true, scattering);
     gpu::Context& ctx = test::gpu_context();
     auto& st = f.host->state();
-    auto& set = st.atmosphere_luts->current();
+    auto& set = st.volumetrics->state().atmosphere_luts->current();
     const shd::GpuAtmosphereTables tables(ctx, set);
     const std::vector<float> cascades = io::read_image_channel(ctx, f.host->cascades()).pixels;
     shd::AtmosphereCpu cpu;
@@ -71,7 +71,7 @@ void expect_sky_matches_shared_code(SkyPassTest& t, HostScene::SkyScattering sca
     const std::uint32_t steps = sky_march_steps(scene.quality);
     ASSERT_EQ(std::uint32_t(k.cascade_params.z), marched ? steps : 0u);
     cpu.sky = k;
-    const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
+    const shd::AtmosphereParams& atm = st.volumetrics->state().atmosphere_luts->params();
     std::size_t sky = 0, opaque = 0;
     float worst = 0.0f;
     for (std::uint32_t y = 0; y < 27; ++y)
@@ -175,7 +175,7 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
     Frame bare = render(scene, 48, 27, false);  // the host's lit surfaces, no sky pass
     Frame f = render(scene, 48, 27);
     auto& st = f.host->state();
-    auto& set = st.atmosphere_luts->current();
+    auto& set = st.volumetrics->state().atmosphere_luts->current();
     const shd::GpuAtmosphereTables tables(ctx(), set);
     const std::vector<float> cascades = io::read_image_channel(ctx(), f.host->cascades()).pixels;
     shd::AtmosphereCpu cpu;
@@ -183,7 +183,7 @@ TEST_F(SkyPassTest, AerialPerspectiveIsShadowedByTheScene) {
     cpu.cascade_texels = &cascades;
     cpu.sky = st.volumetrics->state().sky;
     cpu.sky.cascade_params.z = 0.0f;  // sky pixels from the tables (only opaque ones are checked)
-    const shd::AtmosphereParams& atm = st.atmosphere_luts->params();
+    const shd::AtmosphereParams& atm = st.volumetrics->state().atmosphere_luts->params();
     std::size_t opaque = 0;
     float worst = 0.0f;
     double shadowed_sum = 0.0, unshadowed_sum = 0.0;
