@@ -327,7 +327,8 @@ void FroxelVolume::prepare(gpu::Recorder& rec, const FroxelFrame& frame) {
     check_frame(frame);
     frame_ = &frame;
     FroxelFrame f = frame;
-    f.history_valid = frame.history_valid && graph_->history_valid(media_);
+    // The brute-force march keeps no history (and declares no media).
+    f.history_valid = frame.history_valid && media_ && graph_->history_valid(media_);
     if (!(f.previous_pre_exposure > 0.0f) || !std::isfinite(f.previous_pre_exposure))
         f.previous_pre_exposure = f.pre_exposure;
     constants_ = make_constants(f);
@@ -387,6 +388,8 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         throw Error("froxel brute-force march: steps must be in [0, 65536]");
     graph_ = &graph;
     inputs_ = in;
+    // Handles of an earlier declaration name nothing in this one.
+    column_depth_ = froxel_depth_ = media_ = radiance_ = phase_ = scatter_ = extinction_ = {};
     using core::Lifetime;
     auto image = [&](const char* name, VkFormat format, glm::uvec3 size, Lifetime lifetime) {
         core::GraphImageDesc d;

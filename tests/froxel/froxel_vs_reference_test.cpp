@@ -249,5 +249,20 @@ TEST_F(FroxelVsReferenceBruteForce, TheBruteForceMarchMatchesTheReference) {
     EXPECT_LT(c.mean_rel_error, 0.025) << summary;
 }
 
+// Switching between the march and the froxel volume re-declares the frame's passes; later
+// frames of either (with and without history) record and stay finite.
+TEST_F(FroxelVsReferenceBruteForce, SwitchingBetweenTheMarchAndTheVolumeKeepsRecording) {
+    Scene scene = camera_inside_volume();
+    scene.output = {48, 27, 1};
+    HostScene host(ctx(), scene, scene.output.width, scene.output.height);
+    const std::uint32_t steps[] = {64, 64, 0, 0, 64, 0};
+    for (std::uint32_t frame = 0; frame < 6; ++frame) {
+        host.set_fog_brute_force(steps[frame]);
+        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
+        for (float v : io::read_image_rgba(ctx(), host.color()).pixels)
+            ASSERT_TRUE(std::isfinite(v)) << "frame " << frame;
+    }
+}
+
 }  // namespace
 }  // namespace brume
