@@ -210,7 +210,12 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
                                          desc.height, "frame.previous_camera");
     const core::PerspectiveDepth perspective =
         core::check_projection(frame.camera.projection, desc.depth_convention, "frame.camera");
-    // The lights reach the froxel volume when they change (its history of them is dropped then).
+    const bool froxels_wanted = s.options.froxel_fog && (s.froxels || needs_froxels(frame));
+    if (froxels_wanted) ensure_froxel_volume(s);
+    // Media first: a bad fog volume refuses the frame before anything is recorded.
+    if (s.froxels) s.froxels->set_fog_volumes(frame.media.fog_volumes);
+    // The lights reach the froxel volume when they change (its history of them is dropped
+    // then).
     std::vector<shd::GpuPointLight>& next = s.next_lights;
     next.clear();
     for (const PointLight& l : frame.point_lights) next.push_back(core::gpu_point_light(l));
@@ -218,12 +223,8 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
                                 (!next.empty() && std::memcmp(next.data(), s.lights.data(),
                                                               next.size() * sizeof(next[0])) != 0);
     if (lights_changed) s.lights.swap(next);
-    const bool froxels_wanted = s.options.froxel_fog && (s.froxels || needs_froxels(frame));
-    if (froxels_wanted) ensure_froxel_volume(s);
-    // Media first: a bad fog volume refuses the frame before anything is recorded.
-    if (s.froxels) {
-        s.froxels->set_fog_volumes(frame.media.fog_volumes);
-        if (lights_changed || !s.froxel_lights_current) s.froxels->set_point_lights(s.lights);
+    if (s.froxels && (lights_changed || !s.froxel_lights_current)) {
+        s.froxels->set_point_lights(s.lights);
         s.froxel_lights_current = true;
     }
 
