@@ -79,8 +79,8 @@ public:
     // Replaces the injected fog volumes from the next frame on (a VFX system's per-frame
     // list); throws brume::Error naming the volume and the field for an invalid one, or
     // for more than 4096, and leaves the previous list in place. Their density textures
-    // (MediumVolume::density_texture, shared between volumes by pointer) are uploaded when
-    // the set of textures changes, with a blocking transfer: change it between frames.
+    // (MediumVolume::density_texture, shared between volumes by pointer) are uploaded inside
+    // the next frame when the set of textures changes.
     void set_fog_volumes(std::span<const MediumVolume> volumes);
 
     const CameraState& camera() const;
