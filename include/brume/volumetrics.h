@@ -92,8 +92,10 @@ struct ShadowCascades {
 };
 
 // Brume's three clocks, kept apart: scene time drives animation (scrolling textures),
-// the jitter index the sub-pixel and froxel jitter sequences, and the frame number the
-// frames-in-flight ring (it must grow by one each recorded frame).
+// the jitter index Brume's own jitter sequences (the froxels' sample points; the camera's
+// sub-pixel jitter is the engine's, in CameraMatrices), and the frame number the
+// frames-in-flight ring (it must grow with each recorded frame; frame F - frames_in_flight
+// has completed when frame F is recorded).
 struct FrameClock {
     double time_s = 0.0;
     float delta_time_s = 0.0f;
