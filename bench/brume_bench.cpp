@@ -336,7 +336,11 @@ std::vector<brume::gpu::PassStats> froxel_pass_times(const brume::Scene& scene, 
             times.push_back(froxel);
         }
     }
-    if (image) *image = brume::io::read_image_rgba(ctx, host.color());
+    if (image) {  // radiance, as the reference holds it (the colour is pre-exposed)
+        *image = brume::io::read_image_rgba(ctx, host.color());
+        for (std::size_t i = 0; i < image->pixels.size(); ++i)
+            if (i % 4 != 3) image->pixels[i] /= host.exposure();
+    }
     return brume::gpu::summarize(times);
 }
 

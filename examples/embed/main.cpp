@@ -780,12 +780,9 @@ int main() {
                 sun.illuminance_lux = 0.0f;
             }
             // The colour's pre-exposure (VolumetricsFrame::exposure: radiance x exposure is
-            // what the colour stores). 1: absolute cd/m^2, which half floats hold for a
-            // sunlit scene (the brightest box, 0.8 x 100000 lux / pi, is 25000 < 65504).
-            // NOTE (a Brume issue): Brume writes its sky and fog into the colour NOT
-            // pre-exposed, whatever `exposure` says; with any other value the composite is
-            // wrong (check_showcase's before x T + exposure x L fails), so keep it at 1.
-            const float pre_exposure = 1.0f;
+            // what the colour stores), as engines keep it: a sunny day's EV100 14, so that
+            // the sun's disk and highlights stay within half floats.
+            const float pre_exposure = 1.0f / (1.2f * 16384.0f);
             engine::MeshPush camera_push;
             camera_push.world_to_clip = camera.projection * camera.view;
             camera_push.sun_direction = glm::vec4(sun.direction, 0.0f);

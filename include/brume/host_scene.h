@@ -94,7 +94,11 @@ public:
     gpu::Image& albedo();
     gpu::Image& motion();
     gpu::Image& cascades();
+    // HDR colour, pre-exposed: radiance x exposure() (half floats then hold HDR highlights
+    // and the sun's disk at daylight exposures).
     gpu::Image& color();
+    // The colour's pre-exposure: the scene camera's EV100 as a scale (io's exposure scale).
+    float exposure() const;
     // AOV: 0..1 visibility of opaque pixels from the cascades' light: the sun, or the
     // moon while the sun is below the horizon.
     gpu::Image& sun_visibility();

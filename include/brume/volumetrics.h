@@ -135,10 +135,9 @@ struct VolumetricsFrame {
     CameraMatrices previous_camera;  // last frame's; ignored when camera_cut
     bool camera_cut = false;         // no history is used (a cut, a teleport, the first frame)
     FrameClock clock;
-    // The scale Brume keeps its intermediates in (radiance x exposure), this frame's and
-    // the last's: the engine's exposure, so that half floats hold a sun's forward
-    // in-scatter and a faint haze alike. The colour itself holds radiance (cd/m^2) in and
-    // out: Brume adds absolute radiance to it (a pre-exposed colour is not yet supported).
+    // The colour's pre-exposure, this frame's and the last's: the colour (and the output)
+    // hold radiance x exposure in and out, as engines keep them, so that half floats hold
+    // HDR highlights and the sun's disk; Brume's intermediates are kept at the same scale.
     float exposure = 1.0f, previous_exposure = 1.0f;
 
     SunDesc sun;

@@ -63,7 +63,9 @@ void main() {
                 atm, start, dir, t_surface - t_start, vec3(sky.moon_direction),
                 vec3(sky.moon_illuminance), steps, false, moon_key, transmittance);
         vec3 surface = imageLoad(color, pixel).rgb;
-        imageStore(color, pixel, vec4(min(surface * transmittance + in_scatter, vec3(65504.0f)), 1.0f));
+        // The colour is pre-exposed (sky.cascade_map.w): so is the light added to it.
+        imageStore(color, pixel,
+                   vec4(min(surface * transmittance + in_scatter * sky.cascade_map.w, vec3(65504.0f)), 1.0f));
         return;
     }
     // Sky: scattered light of all orders, marched along the ray with the exact azimuth
@@ -95,7 +97,7 @@ void main() {
             L += atmosphere_sky_seen_from(atm, p, dir, vec3(sky.moon_direction),
                                           vec3(sky.moon_illuminance), sky.moon_direction.w);
     }
-    // The sun's disk is ~1e9 cd/m^2, beyond the largest half float (65504) of the host's
-    // colour target: clamp there, so that it saturates to white and never becomes Inf.
-    imageStore(color, pixel, vec4(min(L, vec3(65504.0f)), 1.0f));
+    // The sun's disk is ~1e9 cd/m^2: pre-exposed (x ~5e-5 by day) it fits a half float; at a
+    // brighter exposure it clamps at the largest (65504), so that it saturates, never Inf.
+    imageStore(color, pixel, vec4(min(L * sky.cascade_map.w, vec3(65504.0f)), 1.0f));
 }

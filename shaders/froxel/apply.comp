@@ -29,8 +29,9 @@ void main() {
     float device_depth = imageLoad(scene_depth, pixel).r;
     froxel_lookup(centre, device_depth, L, T);
     vec3 c = imageLoad(color, pixel).rgb;
+    // The colour and L are both pre-exposed; the AOV holds the absolute light added.
+    imageStore(color, pixel, vec4(min(c * T + L, vec3(65504.0f)), 1.0f));
     vec3 added = min(L / froxel.exposure.x, vec3(65504.0f));
-    imageStore(color, pixel, vec4(min(c * T + added, vec3(65504.0f)), 1.0f));
     float slice = floor(clamp(froxel_z01_from_depth(froxel.depth, froxel_scene_depth(froxel, centre, device_depth)),
                               0.0f, 1.0f) * float(froxel.grid.z));
     imageStore(aov_in_scatter, pixel, vec4(added, min(slice, float(froxel.grid.z) - 1.0f)));

@@ -65,5 +65,6 @@ void main() {
                               (d1 - d0) * metres_per_depth, L, T);
     }
     vec3 c = imageLoad(color, pixel).rgb;
-    imageStore(color, pixel, vec4(min(c * T + L / froxel.exposure.x, vec3(65504.0f)), 1.0f));
+    // L is pre-exposed like the colour.
+    imageStore(color, pixel, vec4(min(c * T + L, vec3(65504.0f)), 1.0f));
 }

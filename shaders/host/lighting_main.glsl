@@ -45,6 +45,8 @@ void main() {
         color = shade_surface(p, n, albedo, view_depth);
         sun_visibility = surface_cascade_visibility(p, n, view_depth);
     }
-    imageStore(out_color, pixel, vec4(color, 1.0f));
+    // The colour target holds pre-exposed radiance (frame.trace.w: the exposure), so that
+    // half floats keep HDR highlights and the sun's disk.
+    imageStore(out_color, pixel, vec4(min(color * frame.trace.w, vec3(65504.0f)), 1.0f));
     imageStore(out_sun_visibility, pixel, vec4(sun_visibility));
 }

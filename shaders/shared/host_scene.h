@@ -33,7 +33,8 @@ struct HostFrameConstants {
     vec4 terrain_extent;       // width, height (texels), enabled (0/1), unused
     vec4 terrain_albedo;       // rgb
     uvec4 counts;              // primitives, point lights, view-ray steps, shadow-ray steps
-    vec4 trace;                // max distance (m), hit epsilon per metre, hit epsilon min (m), unused
+    vec4 trace;                // max distance (m), hit epsilon per metre, hit epsilon min (m),
+                               // the colour's pre-exposure (radiance x w is stored)
     vec4 cascade_center[4];    // xyz centre of each cascade's square; w half size (m)
     vec4 cascade_far;          // view-axis distance where each cascade ends (m)
     vec4 cascade_params;       // resolution (texels), top of the scene along the sun (m), unused x2

@@ -29,7 +29,8 @@ struct SkyConstants {
                             // w view-axis depth where the pass starts (m): the froxel
                             // volume's far end when it holds the air in front, else 0
     vec4 cascade_light;     // xyz the light the cascades follow; w 1 when the moon
-    vec4 cascade_map;       // x width, y height (texels) of each cascade's map; z cascades
+    vec4 cascade_map;       // x width, y height (texels) of each cascade's map; z cascades;
+                            // w the colour's pre-exposure (radiance x w is stored)
 };
 BR_STATIC_ASSERT_SIZE(SkyConstants, 5 * 64 + 12 * 16);
 

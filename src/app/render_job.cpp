@@ -167,10 +167,15 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
         frame_times.push_back(timer.results());
 
         if (options.write_files) {
-            const io::ImageRGBA32F color = io::read_image_rgba(context, host.color());
+            // The colour is pre-exposed; the files hold radiance (cd/m^2), in float32 EXR:
+            // the sun's disk (~1e9) and HDR highlights lie far beyond a half float.
+            io::ImageRGBA32F color = io::read_image_rgba(context, host.color());
+            const float to_radiance = 1.0f / host.exposure();
+            for (std::size_t i = 0; i < color.pixels.size(); ++i)
+                if (i % 4 != 3) color.pixels[i] *= to_radiance;
             const auto exr = (dir / frame_name("beauty", f, out.frames, "exr")).string();
             const auto png = (dir / frame_name("beauty", f, out.frames, "png")).string();
-            io::write_exr(exr, color, io::ExrChannels::rgb);
+            io::write_exr(exr, color, io::ExrChannels::rgb, io::ExrPixelType::float32);
             const auto mapped = io::tonemap_to_srgb8(color, exposure);
             io::write_png(png, mapped.image);
             report.nonfinite_pixels += mapped.nonfinite_pixels;

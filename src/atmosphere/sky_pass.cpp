@@ -12,7 +12,7 @@ SkyPass::SkyPass(gpu::Context& context) : context_(context) {
 shd::SkyConstants SkyPass::constants(const CameraState& camera, std::uint32_t width,
                                      std::uint32_t height, const ShadowCascades& cascades,
                                      const SunDesc& sun, const MoonDesc& moon,
-                                     std::uint32_t sky_steps, float start_depth_m) {
+                                     std::uint32_t sky_steps, float start_depth_m, float exposure) {
     shd::SkyConstants k{};
     k.inv_view_proj = glm::inverse(camera.view_proj_jittered);
     k.camera_position = glm::vec4(camera.position, camera.near_m);
@@ -32,7 +32,7 @@ shd::SkyConstants SkyPass::constants(const CameraState& camera, std::uint32_t wi
     const std::uint32_t count = cascades.image ? cascades.count : 0u;
     const float map_width = cascades.image ? float(cascades.image->desc().width) : 1.0f;
     const float map_height = cascades.image ? float(cascades.image->desc().height) : 1.0f;
-    k.cascade_map = glm::vec4(map_width, map_height, float(count), 0.0f);
+    k.cascade_map = glm::vec4(map_width, map_height, float(count), exposure);
     const float toward = cascades.depth == ShadowDepth::reverse ? 1.0f : -1.0f;
     for (std::uint32_t i = 0; i < 4; ++i) {
         if (i >= count) {

@@ -32,7 +32,8 @@ public:
     static shd::SkyConstants constants(const CameraState& camera, std::uint32_t width,
                                        std::uint32_t height, const ShadowCascades& cascades,
                                        const SunDesc& sun, const MoonDesc& moon,
-                                       std::uint32_t sky_steps, float start_depth_m = 0.0f);
+                                       std::uint32_t sky_steps, float start_depth_m = 0.0f,
+                                       float exposure = 1.0f);
 
     // depth: Brume's R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and
     // written; cascades: the host's (a 2D array image, sampled).

@@ -251,9 +251,9 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     const bool froxel_air = shape.froxels && shape.brute_force_steps == 0;
     const std::uint32_t steps =
         s.options.sky_scattering == SkyScattering::tables ? 0u : sky_march_steps(desc.quality);
-    s.sky = atmosphere::SkyPass::constants(camera, desc.width, desc.height, frame.cascades,
-                                           frame.sun, frame.moon, steps,
-                                           froxel_air ? s.froxels->settings().far_m : 0.0f);
+    s.sky = atmosphere::SkyPass::constants(
+        camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon, steps,
+        froxel_air ? s.froxels->settings().far_m : 0.0f, frame.exposure);
     froxel::FroxelFrame f;
     if (shape.froxels) {
         f.camera = camera;

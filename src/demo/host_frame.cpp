@@ -6,6 +6,7 @@
 
 #include "brume/error.h"
 #include "core/lights.h"
+#include "io/image_io.h"
 #include "demo/host_state.h"
 #include "scene/camera_path.h"
 
@@ -155,7 +156,8 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
                           settings.shadow_steps);
     // Hits within 0.05% of the distance (about a pixel's footprint at 60 degrees and
     // 1920 pixels is 0.06%) or 2 mm.
-    c.trace = glm::vec4(settings.max_distance_m, 5e-4f, 2e-3f, 0.0f);
+    c.trace = glm::vec4(settings.max_distance_m, 5e-4f, 2e-3f,
+                        io::exposure_scale_from_ev100(scene.camera.exposure_ev100));
 
     // Cascades: a rotation-invariant bounding sphere per frustum slice (the radius depends
     // only on fov and split depths, so it does not breathe as the camera turns), with the

@@ -253,6 +253,9 @@ gpu::Image& HostScene::motion() {
 gpu::Image& HostScene::cascades() {
     return state_->cascades;
 }
+float HostScene::exposure() const {
+    return io::exposure_scale_from_ev100(state_->scene.camera.exposure_ev100);
+}
 gpu::Image& HostScene::color() {
     return state_->color;
 }

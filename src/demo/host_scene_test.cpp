@@ -76,7 +76,7 @@ Frame render(const Scene& scene, std::uint32_t w, std::uint32_t h, std::uint32_t
     f.normal = io::read_image_rgba(ctx, f.host->normal());
     f.albedo = io::read_image_rgba(ctx, f.host->albedo());
     f.motion = io::read_image_rgba(ctx, f.host->motion());
-    f.color = io::read_image_rgba(ctx, f.host->color());
+    f.color = test::read_radiance(*f.host);
     f.cascades = io::read_image_rgba(ctx, f.host->cascades());
     return f;
 }

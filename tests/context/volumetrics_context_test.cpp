@@ -152,7 +152,7 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     scene.quality = Quality::low;
     HostScene full(ctx(), scene, w, h);
     test::submit_and_wait([&](VkCommandBuffer cmd) { full.record_frame(cmd, 0, nullptr); });
-    const io::ImageRGBA32F want = io::read_image_rgba(ctx(), full.color());
+    const io::ImageRGBA32F want = test::read_radiance(full);
 
     HostScene bare(ctx(), scene, w, h);
     bare.set_sky_pass(false);
@@ -174,7 +174,7 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     gpu::upload_image(ctx(), depth, gpu::as_bytes_of(forward));
     gpu::Image output = image(ctx(), "engine output", VK_FORMAT_R16G16B16A16_SFLOAT, w, h,
                               VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-    const io::ImageRGBA32F lit = io::read_image_rgba(ctx(), bare.color());
+    const io::ImageRGBA32F lit = test::read_radiance(bare);
 
     VolumetricsDesc desc;
     desc.context = &ctx();
@@ -205,8 +205,11 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
         f.command_buffer = cmd;
         volumetrics->record(f);
     });
-    const io::ImageRGBA32F got = io::read_image_rgba(ctx(), output);
-    const io::ImageRGBA32F untouched = io::read_image_rgba(ctx(), bare.color());
+    // The output is pre-exposed like the engine's colour.
+    io::ImageRGBA32F got = io::read_image_rgba(ctx(), output);
+    for (std::size_t i = 0; i < got.pixels.size(); ++i)
+        if (i % 4 != 3) got.pixels[i] /= f.exposure;
+    const io::ImageRGBA32F untouched = test::read_radiance(bare);
 
     std::size_t surfaces = 0;
     for (float d : reverse.pixels) surfaces += d > 0.0f ? 1 : 0;

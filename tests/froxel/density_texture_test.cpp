@@ -77,7 +77,7 @@ TEST_F(DensityTextures, ABoxWithADensityTextureMatchesTheReference) {
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
     for (std::uint32_t f = 0; f < 16; ++f)
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, f, nullptr); });
-    const io::ImageRGBA32F gpu = io::read_image_rgba(ctx(), host.color());
+    const io::ImageRGBA32F gpu = test::read_radiance(host);
     reference::Options o;
     o.spp = 8;
     const reference::Result ref = reference::render(scene, o);

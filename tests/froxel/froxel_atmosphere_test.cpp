@@ -39,8 +39,7 @@ TEST_F(FroxelAtmosphere, AerialPerspectiveAgreesWithThePerPixelMarch) {
         host.set_froxel_fog(froxels);
         for (std::uint32_t f = 0; f < (froxels ? 8u : 1u); ++f)
             test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, f, nullptr); });
-        return std::make_pair(io::read_image_rgba(ctx(), host.color()),
-                              io::read_image_rgba(ctx(), host.depth()));
+        return std::make_pair(test::read_radiance(host), io::read_image_rgba(ctx(), host.depth()));
     };
     const auto [with, depth] = render(true);
     const auto [alone, unused] = render(false);

@@ -87,7 +87,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     {
         host.set_froxel_fog(false);
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
-        lit = io::read_image_rgba(ctx(), host.color());
+        lit = test::read_radiance(host);
         host.set_froxel_fog(true);
         host.reset_history();
     }
@@ -217,7 +217,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     EXPECT_LT(worst_T, 2e-3f);
 
     // Apply: the lit colour (before the pass) seen through the GPU's integrated volume.
-    const io::ImageRGBA32F out = io::read_image_rgba(ctx(), host.color());
+    const io::ImageRGBA32F out = test::read_radiance(host);
     cpu.integrated_scatter = &L;
     cpu.integrated_transmittance = &T;
     const io::ImageRGBA32F aov_l = io::read_image_rgba(ctx(), fv.aov_in_scatter());

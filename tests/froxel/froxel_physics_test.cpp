@@ -38,7 +38,7 @@ class FroxelPhysics : public test::GpuTest {
 public:
     io::ImageRGBA32F render(HostScene& host, std::uint32_t frame = 0) {
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        return io::read_image_rgba(ctx(), host.color());
+        return test::read_radiance(host);
     }
 };
 

@@ -59,7 +59,7 @@ class FroxelTemporal : public test::GpuTest {
 public:
     io::ImageRGBA32F render(HostScene& host, std::uint32_t frame) {
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        return io::read_image_rgba(ctx(), host.color());
+        return test::read_radiance(host);
     }
 };
 
@@ -170,11 +170,9 @@ TEST_F(FroxelTemporal, AMovingCameraLeavesNoTrail) {
         o.frame = f;
         const reference::Result ref = reference::render(s, o);
         with_history +=
-            compare::compare_images(io::read_image_rgba(ctx(), moving.color()), ref.radiance, {})
-                .mean_rel_error;
+            compare::compare_images(test::read_radiance(moving), ref.radiance, {}).mean_rel_error;
         without +=
-            compare::compare_images(io::read_image_rgba(ctx(), fresh.color()), ref.radiance, {})
-                .mean_rel_error;
+            compare::compare_images(test::read_radiance(fresh), ref.radiance, {}).mean_rel_error;
     }
     std::printf(
         "mean relative error against the reference, moving camera: with history %.4f, without "
@@ -192,7 +190,7 @@ TEST_F(FroxelTemporal, ACameraCutBlendsNoHistory) {
     const io::ImageRGBA32F after_cut = render(host, 8);
     HostScene fresh(ctx(), s, s.output.width, s.output.height);
     test::submit_and_wait([&](VkCommandBuffer cmd) { fresh.record_frame(cmd, 8, nullptr); });
-    const io::ImageRGBA32F want = io::read_image_rgba(ctx(), fresh.color());
+    const io::ImageRGBA32F want = test::read_radiance(fresh);
     EXPECT_EQ(after_cut.pixels, want.pixels);
 }
 

@@ -177,7 +177,7 @@ TEST_P(FroxelVsReference, MatchesTheSingleScatteringReference) {
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
     for (std::uint32_t frame = 0; frame < 16; ++frame)
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-    const io::ImageRGBA32F gpu = io::read_image_rgba(ctx(), host.color());
+    const io::ImageRGBA32F gpu = test::read_radiance(host);
     reference::Options o;
     o.mode = reference::Mode::single;
     o.spp = 64;
@@ -236,7 +236,7 @@ TEST_F(FroxelVsReferenceBruteForce, TheBruteForceMarchMatchesTheReference) {
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
     host.set_fog_brute_force(256);
     test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
-    const io::ImageRGBA32F gpu = io::read_image_rgba(ctx(), host.color());
+    const io::ImageRGBA32F gpu = test::read_radiance(host);
     reference::Options o;
     o.spp = 64;
     const reference::Result ref = reference::render(scene, o);
@@ -259,7 +259,7 @@ TEST_F(FroxelVsReferenceBruteForce, SwitchingBetweenTheMarchAndTheVolumeKeepsRec
     for (std::uint32_t frame = 0; frame < 6; ++frame) {
         host.set_fog_brute_force(steps[frame]);
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        for (float v : io::read_image_rgba(ctx(), host.color()).pixels)
+        for (float v : test::read_radiance(host).pixels)
             ASSERT_TRUE(std::isfinite(v)) << "frame " << frame;
     }
 }

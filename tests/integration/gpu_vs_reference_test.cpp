@@ -61,7 +61,7 @@ TEST_F(GpuVsReference, HostLightingMatchesTheGroundTruthAwayFromShadowEdges) {
     const Scene scene = village();
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
     test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
-    const io::ImageRGBA32F gpu = io::read_image_rgba(ctx(), host.color());
+    const io::ImageRGBA32F gpu = test::read_radiance(host);
     reference::Options o;
     o.spp = 1;  // no media: every estimate is exact, there is no noise
     const reference::Result ref = reference::render(scene, o);

@@ -55,7 +55,7 @@ protected:
         // span 45 degrees (tests/froxel compares the froxel volume's air).
         host.set_froxel_fog(false);
         test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, 0, nullptr); });
-        return io::read_image_rgba(ctx(), host.color());
+        return test::read_radiance(host);
     }
 
     SkyMeasurement measure(const char* name) {

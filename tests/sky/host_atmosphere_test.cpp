@@ -80,7 +80,7 @@ public:
         host->set_sky_pass(false);  // the lighting's own output
         host->set_froxel_fog(false);
         test::submit_and_wait([&](VkCommandBuffer cmd) { host->record_frame(cmd, 0, nullptr); });
-        return io::read_image_rgba(ctx(), host->color());
+        return test::read_radiance(*host);
     }
 };
 
@@ -91,6 +91,10 @@ Scene moonlit_ground() {
     s.sun.direction = glm::normalize(glm::vec3(0.3f, -0.36f, -0.9f));
     s.moon.enabled = true;
     s.moon.direction = glm::normalize(glm::vec3(-0.5f, 0.577f, -0.75f));
+    // A night's exposure (moonlit landscapes are taken at EV100 -3 to -1): the colour is
+    // pre-exposed, and at noon's EV 14 the moonlit ground (~0.02 cd/m^2) would sink into
+    // the half float's subnormals, as it would be black on screen.
+    s.camera.exposure_ev100 = -2.0f;
     return s;
 }
 

@@ -30,7 +30,7 @@ public:
         f.host->set_sky_scattering(scattering);
         f.host->set_froxel_fog(false);  // the sky pass alone: it then holds all the air
         test::submit_and_wait([&](VkCommandBuffer cmd) { f.host->record_frame(cmd, 0, nullptr); });
-        f.color = io::read_image_rgba(ctx(), f.host->color());
+        f.color = test::read_radiance(*f.host);
         f.depth = io::read_image_rgba(ctx(), f.host->depth());
         return f;
     }
@@ -128,19 +128,32 @@ TEST_F(SkyPassTest, BlueNoonAndRedSunset) {
     EXPECT_LT(luminance(sunset.color.at(24, 26)), luminance(sunset.color.at(24, 0)));
 }
 
-// The sun's disk: a camera looking straight at the sun sees in its central pixel the disk
-// (E / solid angle ~ 1e9 cd/m^2, clamped to the half-float colour target's 65504 so that
-// it saturates instead of turning into Inf), and the dimmer aureole around it.
-TEST_F(SkyPassTest, TheSunDiskIsThereAndSaturatesFinitely) {
+// The sun's disk: a camera looking straight at the sun sees in its central pixel the disk,
+// E T / solid angle ~ 1e9 cd/m^2. The colour is pre-exposed, so the disk holds its
+// radiance rather than clamping at the half float's 65504: T, the direct
+// transmittance, lies in [0.55, 1] for a sun 70 degrees up (Earth's vertical optical depth
+// is at most 0.27 in blue, Rayleigh, and 1 / mu = 1.06). The aureole is dimmer and finite.
+TEST_F(SkyPassTest, TheSunDiskHoldsItsRadianceFinitely) {
     Scene s = sky_scene("atmosphere_noon.json");
     s.camera.target = s.camera.position + s.sun.direction * 10.0f;
     s.camera.fov_y_deg = 1.0f;  // the disk (0.27 degrees radius) covers the middle pixels
+    // Full sun's exposure ("sunny 16": EV100 15, x 2.5e-5): the disk's ~1.3e9 cd/m^2 then
+    // pre-exposes to ~3.3e4, inside a half float (at EV 14 it would just clamp).
+    s.camera.exposure_ev100 = 15.0f;
     Frame f = render(s, 33, 33);
-    for (int c = 0; c < 3; ++c) EXPECT_EQ(f.color.at(16, 16)[c], 65504.0f) << c;
+    const double r = glm::radians(double(s.sun.angular_radius_deg));
+    const double solid_angle = 2.0 * 3.14159265358979 * (1.0 - std::cos(r));
+    for (int c = 0; c < 3; ++c) {
+        const double e = double(s.sun.color[c]) * s.sun.illuminance_lux;
+        const double t = f.color.at(16, 16)[c] * solid_angle / e;
+        EXPECT_GT(t, 0.55) << c;
+        EXPECT_LE(t, 1.0) << c;
+        EXPECT_LT(f.color.at(16, 16)[c] * f.host->exposure(), 65504.0f) << "not clamped";
+    }
     const float* corner = f.color.at(0, 0);  // 0.7 degrees off the centre: aureole
     for (int c = 0; c < 3; ++c) {
         EXPECT_TRUE(std::isfinite(corner[c]));
-        EXPECT_LT(corner[c], 65504.0f);
+        EXPECT_LT(corner[c], 0.01f * f.color.at(16, 16)[c]);
     }
 }
 

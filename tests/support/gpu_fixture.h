@@ -10,6 +10,8 @@
 
 #include "brume/gpu.h"
 #include "brume/gpu_resources.h"
+#include "brume/host_scene.h"
+#include "io/image.h"
 
 namespace brume::test {
 
@@ -28,6 +30,9 @@ protected:
             ADD_FAILURE() << message;
     }
 };
+
+// The demo host's colour as radiance (cd/m^2): read back and divided by its pre-exposure.
+io::ImageRGBA32F read_radiance(HostScene& host);
 
 // Path of a file in tests/scenes/.
 std::string test_scene_path(const std::string& name);
