@@ -41,31 +41,48 @@ brume::gpu::Context& context() {
     return *ctx;
 }
 
+// A command buffer that is recorded again and again and never submitted: what the CPU
+// recording benchmarks time.
+class RecordOnly {
+public:
+    explicit RecordOnly(brume::gpu::Context& ctx) : device_(ctx.device()) {
+        VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pool_info.queueFamilyIndex = ctx.queue_family();
+        vkCreateCommandPool(device_, &pool_info, nullptr, &pool_);
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = pool_;
+        alloc.commandBufferCount = 1;
+        vkAllocateCommandBuffers(device_, &alloc, &cmd_);
+    }
+    ~RecordOnly() { vkDestroyCommandPool(device_, pool_, nullptr); }
+    RecordOnly(const RecordOnly&) = delete;
+    RecordOnly& operator=(const RecordOnly&) = delete;
+    template <class F>
+    void record(F&& f) {
+        vkResetCommandBuffer(cmd_, 0);
+        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+        vkBeginCommandBuffer(cmd_, &begin);
+        f(cmd_);
+        vkEndCommandBuffer(cmd_);
+    }
+
+private:
+    VkDevice device_;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+};
+
 // CPU cost of recording a frame of the default scene (no submit).
 void BM_RecordFrame(benchmark::State& state) {
     auto& ctx = context();
     const auto scene = brume::scene::default_scene();
     brume::HostScene host(ctx, scene, static_cast<std::uint32_t>(state.range(0)),
                           static_cast<std::uint32_t>(state.range(1)));
-    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool_info.queueFamilyIndex = ctx.queue_family();
-    VkCommandPool pool;
-    vkCreateCommandPool(ctx.device(), &pool_info, nullptr, &pool);
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = pool;
-    alloc.commandBufferCount = 1;
-    VkCommandBuffer cmd;
-    vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd);
+    RecordOnly recording(ctx);
     std::uint32_t frame = 0;
-    for (auto _ : state) {
-        vkResetCommandBuffer(cmd, 0);
-        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-        vkBeginCommandBuffer(cmd, &begin);
-        host.record_frame(cmd, frame++, nullptr);
-        vkEndCommandBuffer(cmd);
-    }
-    vkDestroyCommandPool(ctx.device(), pool, nullptr);
+    for (auto _ : state)
+        recording.record([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame++, nullptr); });
 }
 BENCHMARK(BM_RecordFrame)->Args({480, 270})->Args({1920, 1080})->Unit(benchmark::kMicrosecond);
 
@@ -109,40 +126,21 @@ void BM_RecordVolumetrics(benchmark::State& state) {
     f.depth = &host.depth();
     f.color = &host.color();
     f.camera = f.previous_camera = {cam.view, cam.proj, cam.jitter_px};
-    f.sun = scene.sun;
-    f.moon = scene.moon;
+    brume::fill_scene_frame(scene, scene.media.volumes, f);
     f.cascades = host.state().shadow_cascades;
-    f.point_lights = scene.lights;
-    f.media.height_fog = scene.media.height_fog;
-    f.media.fog_volumes = scene.media.volumes;
-    f.media.atmosphere = scene.atmosphere;
-    f.media.sky_luminance = scene.sky_luminance;
-    f.media.ground_luminance = scene.ground_luminance;
-    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pool_info.queueFamilyIndex = ctx.queue_family();
-    VkCommandPool pool;
-    vkCreateCommandPool(ctx.device(), &pool_info, nullptr, &pool);
-    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = pool;
-    alloc.commandBufferCount = 1;
-    VkCommandBuffer cmd;
-    vkAllocateCommandBuffers(ctx.device(), &alloc, &cmd);
+    RecordOnly recording(ctx);
     std::uint64_t frame = 0;
     auto record = [&] {
-        vkResetCommandBuffer(cmd, 0);
-        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-        vkBeginCommandBuffer(cmd, &begin);
-        f.command_buffer = cmd;
-        f.camera_cut = frame == 0;
-        f.clock = {double(frame) / 30.0, 1.0f / 30.0f, std::uint32_t(frame), frame};
-        ++frame;
-        volumetrics->record(f);
-        vkEndCommandBuffer(cmd);
+        recording.record([&](VkCommandBuffer cmd) {
+            f.command_buffer = cmd;
+            f.camera_cut = frame == 0;
+            f.clock = {double(frame) / 30.0, 1.0f / 30.0f, std::uint32_t(frame), frame};
+            ++frame;
+            volumetrics->record(f);
+        });
     };
     record();  // the first frame declares the graph and allocates
     for (auto _ : state) record();
-    vkDestroyCommandPool(ctx.device(), pool, nullptr);
 }
 BENCHMARK(BM_RecordVolumetrics)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 

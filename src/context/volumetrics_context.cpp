@@ -140,7 +140,8 @@ std::uint32_t sky_march_steps(Quality quality) {
     return 40;
 }
 
-void ensure_froxel_volume(VolumetricsState& s) {
+// Creates the froxel volume with the first frame that needs it.
+static void ensure_froxel_volume(VolumetricsState& s) {
     if (s.froxels) return;
     s.froxels = std::make_unique<froxel::FroxelVolume>(
         *s.context, *s.ring, s.desc.width, s.desc.height, froxel::froxel_settings(s.desc.quality));
@@ -201,15 +202,14 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
             fmt::format("frame.clock.frame_number: {} after {}; it must grow each recorded frame",
                         frame.clock.frame_number, *s.last_frame_number));
 
-    const CameraState camera = core::camera_from_matrices(frame.camera, desc.depth_convention,
-                                                          desc.width, desc.height, "frame.camera");
+    core::PerspectiveDepth perspective;
+    const CameraState camera = core::camera_from_matrices(
+        frame.camera, desc.depth_convention, desc.width, desc.height, "frame.camera", &perspective);
     const bool cut = frame.camera_cut || !s.last_frame_number;
     const CameraState previous =
         cut ? camera
             : core::camera_from_matrices(frame.previous_camera, desc.depth_convention, desc.width,
                                          desc.height, "frame.previous_camera");
-    const core::PerspectiveDepth perspective =
-        core::check_projection(frame.camera.projection, desc.depth_convention, "frame.camera");
     const bool froxels_wanted = s.options.froxel_fog && (s.froxels || needs_froxels(frame));
     if (froxels_wanted) ensure_froxel_volume(s);
     // Media first: a bad fog volume refuses the frame before anything is recorded.

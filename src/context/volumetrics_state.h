@@ -65,7 +65,4 @@ struct VolumetricsState {
     bool froxel_history_reset = false;
 };
 
-// Creates the froxel volume now rather than with the first frame that needs it.
-void ensure_froxel_volume(VolumetricsState& s);
-
 }  // namespace brume

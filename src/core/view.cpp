@@ -91,7 +91,7 @@ glm::mat4 jittered_projection(const glm::mat4& projection, glm::vec2 jitter_px, 
 
 CameraState camera_from_matrices(const CameraMatrices& m, DepthConvention convention,
                                  std::uint32_t width, std::uint32_t height,
-                                 const std::string& field) {
+                                 const std::string& field, PerspectiveDepth* depth_out) {
     if (!finite(m.view)) throw Error(fmt::format("{}.view: not finite", field));
     if (!std::isfinite(m.jitter_px.x) || !std::isfinite(m.jitter_px.y) ||
         std::abs(m.jitter_px.x) > 1.0f || std::abs(m.jitter_px.y) > 1.0f)
@@ -134,6 +134,7 @@ CameraState camera_from_matrices(const CameraMatrices& m, DepthConvention conven
     c.aspect = std::abs(p[1][1] / p[0][0]);
     c.view_proj = c.proj * c.view;
     c.view_proj_jittered = jittered_projection(c.proj, m.jitter_px, width, height) * c.view;
+    if (depth_out) *depth_out = depth;
     return c;
 }
 

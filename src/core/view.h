@@ -35,9 +35,10 @@ glm::mat4 jittered_projection(const glm::mat4& projection, glm::vec2 jitter_px, 
 // projection kept, off-centre ones too) with Brume's reverse-Z infinite depth. Throws
 // brume::Error naming `field` for a view that is not finite and rigid, or a projection
 // check_projection refuses.
+// `depth`, when given, receives the projection's checked depth terms.
 CameraState camera_from_matrices(const CameraMatrices& camera, DepthConvention convention,
                                  std::uint32_t width, std::uint32_t height,
-                                 const std::string& field);
+                                 const std::string& field, PerspectiveDepth* depth = nullptr);
 
 // The map from the engine's device depth to Brume's (shared/depth_convention.h).
 shd::DepthConversion depth_conversion(const PerspectiveDepth& depth, DepthConvention convention,

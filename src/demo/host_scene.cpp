@@ -107,6 +107,18 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
 
 HostScene::~HostScene() = default;
 
+void fill_scene_frame(const Scene& scene, std::span<const MediumVolume> volumes,
+                      VolumetricsFrame& f) {
+    f.sun = scene.sun;
+    f.moon = scene.moon;
+    f.point_lights = scene.lights;
+    f.media.height_fog = scene.media.height_fog;
+    f.media.fog_volumes = volumes;
+    f.media.atmosphere = scene.atmosphere;
+    f.media.sky_luminance = scene.sky_luminance;
+    f.media.ground_luminance = scene.ground_luminance;
+}
+
 void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu::GpuTimer* timer,
                              const HostTargets& targets) {
     HostSceneState& s = *state_;
@@ -178,15 +190,8 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
     f.clock.frame_number = s.frame_number++;
     f.exposure = io::exposure_scale_from_ev100(s.scene.camera.exposure_ev100);
     f.previous_exposure = f.exposure;
-    f.sun = s.scene.sun;
-    f.moon = s.scene.moon;
+    fill_scene_frame(s.scene, s.fog_volumes, f);
     f.cascades = cascades;
-    f.point_lights = s.scene.lights;
-    f.media.height_fog = s.scene.media.height_fog;
-    f.media.fog_volumes = s.fog_volumes;
-    f.media.atmosphere = s.scene.atmosphere;
-    f.media.sky_luminance = s.scene.sky_luminance;
-    f.media.ground_luminance = s.scene.ground_luminance;
     s.volumetrics->set_options(s.options);
     s.volumetrics->record(f);
     s.previous_camera = s.camera;

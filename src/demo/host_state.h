@@ -2,6 +2,7 @@
 // frame's images, and the constants of the current and previous frame.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include <memory>
@@ -36,6 +37,11 @@ shd::HostFrameConstants make_frame_constants(const Scene& scene, const HostScene
 // The camera of frame `index`: path pose at index / fps, Halton jitter when enabled.
 CameraState camera_for_frame(const Scene& scene, std::uint32_t index, std::uint32_t width,
                              std::uint32_t height);
+
+// The scene's lights and media into a volumetrics frame, as the demo host hands them over
+// (`volumes`: the fog volumes of this frame); the images, camera and clock are the caller's.
+void fill_scene_frame(const Scene& scene, std::span<const MediumVolume> volumes,
+                      VolumetricsFrame& f);
 
 struct HostSceneState {
     gpu::Context* context = nullptr;

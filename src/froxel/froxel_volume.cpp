@@ -198,10 +198,14 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
     if (volumes.size() > k_max_fog_volumes)
         throw Error(fmt::format("fog volumes: {} given, at most {} per frame", volumes.size(),
                                 k_max_fog_volumes));
-    std::vector<shd::GpuFogVolume> gpu;
-    gpu.reserve(volumes.size());
-    std::vector<std::shared_ptr<const DensityTexture>> textures;
-    std::vector<std::pair<glm::vec3, glm::vec3>> motion;
+    // Called every frame: the lists are built in reused scratch vectors and swapped in only
+    // when the whole list is valid (nothing changes on error).
+    std::vector<shd::GpuFogVolume>& gpu = next_volumes_;
+    std::vector<std::shared_ptr<const DensityTexture>>& textures = next_textures_;
+    std::vector<std::pair<glm::vec3, glm::vec3>>& motion = next_motion_;
+    gpu.clear();
+    textures.clear();
+    motion.clear();
     std::uint64_t texels = 0;
     for (std::size_t i = 0; i < volumes.size(); ++i) {
         validate_fog_volume(volumes[i], fmt::format("fog volume {}", i));
@@ -230,7 +234,8 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
         gpu.back().texture = glm::uvec4(d.texture->dims, std::uint32_t(first));
     }
     if (textures != density_textures_ || !density_buffer_) {
-        std::vector<std::uint32_t> words;
+        std::vector<std::uint32_t>& words = density_words_;
+        words.clear();
         words.reserve(std::size_t(texels / 4) + 1);
         for (const auto& t : textures) {
             const std::size_t n = (t->texels.size() + 3) / 4;
@@ -251,17 +256,16 @@ void FroxelVolume::set_fog_volumes(std::span<const MediumVolume> volumes) {
                 context_, "fog density textures", words.size() * 4,
                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
         }
-        density_words_ = std::move(words);
         density_pending_ = true;
-        density_textures_ = std::move(textures);
+        density_textures_.swap(textures);
     }
-    density_motion_ = std::move(motion);
+    density_motion_.swap(motion);
     // Only a real change drops the media history (a VFX system may resubmit the same list).
     if (gpu.size() != volumes_.size() ||
         (!gpu.empty() &&
          std::memcmp(gpu.data(), volumes_.data(), gpu.size() * sizeof(gpu[0])) != 0))
         changed_ |= k_volumes_changed;
-    volumes_ = std::move(gpu);
+    volumes_.swap(gpu);
 }
 
 void FroxelVolume::set_point_lights(std::span<const shd::GpuPointLight> lights) {

@@ -164,7 +164,11 @@ private:
     glm::uvec3 grid_;
     std::vector<shd::GpuFogVolume> volumes_;
     std::vector<shd::GpuFogVolume> frame_volumes_;  // this frame's (culling, scroll), reused
-    FogVolumeBins bins_;                            // this frame's culling, reused
+    // set_fog_volumes' scratch: the next list, swapped in when it is valid.
+    std::vector<shd::GpuFogVolume> next_volumes_;
+    std::vector<std::shared_ptr<const DensityTexture>> next_textures_;
+    std::vector<std::pair<glm::vec3, glm::vec3>> next_motion_;
+    FogVolumeBins bins_;  // this frame's culling, reused
     // Per volume: its density texture's offset and scroll (uvw_offset = offset + scroll t).
     std::vector<std::pair<glm::vec3, glm::vec3>> density_motion_;
     // The density textures' texels, 4 to a word, uploaded when the set of textures changes.

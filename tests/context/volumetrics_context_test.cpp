@@ -192,15 +192,8 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     f.camera = {cam.view, proj, cam.jitter_px};
     f.camera_cut = true;
     f.exposure = f.previous_exposure = io::exposure_scale_from_ev100(scene.camera.exposure_ev100);
-    f.sun = scene.sun;
-    f.moon = scene.moon;
+    fill_scene_frame(scene, scene.media.volumes, f);
     f.cascades = bare.state().shadow_cascades;
-    f.point_lights = scene.lights;
-    f.media.height_fog = scene.media.height_fog;
-    f.media.fog_volumes = scene.media.volumes;
-    f.media.atmosphere = scene.atmosphere;
-    f.media.sky_luminance = scene.sky_luminance;
-    f.media.ground_luminance = scene.ground_luminance;
     test::submit_and_wait([&](VkCommandBuffer cmd) {
         f.command_buffer = cmd;
         volumetrics->record(f);
