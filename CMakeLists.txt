@@ -19,6 +19,9 @@ find_package(fmt REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(TBB REQUIRED)
+# Debian's libopenvdb-dev ships its CMake module here.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 find_package(Threads REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 

@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 PACKAGES := cmake ninja-build g++ pkg-config \
             libvulkan-dev glslc spirv-tools mesa-vulkan-drivers vulkan-validationlayers \
             libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev \
-            libopenexr-dev libpng-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev \
+            libopenexr-dev libpng-dev libtbb-dev libopenvdb-dev libboost-iostreams-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
             python3 python3-jsonschema clang-format
 
 # A writable runtime dir keeps the Vulkan loader quiet; a persistent shader cache

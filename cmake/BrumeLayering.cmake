@@ -11,15 +11,17 @@ set(allowed_core "gpu")
 set(allowed_atmosphere "core;gpu")
 set(allowed_froxel "atmosphere;core;gpu")
 set(allowed_context "froxel;atmosphere;core;gpu")
+set(allowed_voxel "core;gpu")
 # Tools.
 set(allowed_io "gpu")
 set(allowed_scene "io;core;gpu")
+set(allowed_assets "voxel;core;gpu;io")
 # The demo host feeds the context through its public API (brume/volumetrics.h), as an
 # engine does; it records its own passes with the gpu layer.
 set(allowed_demo "core;gpu;io;scene")
-set(allowed_reference "demo;froxel;atmosphere;core;gpu;io;scene")
+set(allowed_reference "demo;froxel;atmosphere;voxel;core;gpu;io;scene")
 set(allowed_compare "io;gpu")
-set(allowed_app "demo;reference;compare;context;atmosphere;core;gpu;io;scene")
+set(allowed_app "demo;reference;compare;context;atmosphere;assets;voxel;core;gpu;io;scene")
 
 set(failures "")
 file(GLOB folders RELATIVE ${SOURCE_DIR}/src ${SOURCE_DIR}/src/*)

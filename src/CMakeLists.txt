@@ -2,8 +2,9 @@
 # the dependency direction is the build's to enforce (cmake/BrumeLayering.cmake checks the
 # includes too). Files ending in _test.cpp are tests (tests/CMakeLists.txt builds them).
 #
-#   the runtime an engine links (brume::runtime): gpu <- core <- atmosphere <- froxel <- context
-#   tools: scene, io, atmosphere_model, reference, compare, demo, app
+#   the runtime an engine links (brume::runtime): gpu <- core <- atmosphere <- froxel <- context,
+#   and core <- voxel
+#   tools: scene, io, atmosphere_model, assets, reference, compare, demo, app
 function(brume_folder_library name folder)
     cmake_parse_arguments(ARG "" "" "EXCLUDE" ${ARGN})
     file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -37,8 +38,11 @@ brume_folder_library(brume_froxel froxel)
 target_link_libraries(brume_froxel PUBLIC brume_atmosphere brume_core PRIVATE fmt::fmt)
 brume_folder_library(brume_context context)
 target_link_libraries(brume_context PUBLIC brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
+# Voxel fog: the baked model format (read by tile), tile layout and block decoding.
+brume_folder_library(brume_voxel voxel)
+target_link_libraries(brume_voxel PUBLIC brume_core PRIVATE fmt::fmt)
 add_library(brume_runtime INTERFACE)
-target_link_libraries(brume_runtime INTERFACE brume_context)
+target_link_libraries(brume_runtime INTERFACE brume_context brume_voxel)
 add_library(brume::runtime ALIAS brume_runtime)
 
 # --- Tools --------------------------------------------------------------------------------
@@ -51,11 +55,15 @@ target_link_libraries(brume_atmosphere_model PUBLIC brume_atmosphere PRIVATE fmt
 brume_folder_library(brume_demo demo)
 target_link_libraries(brume_demo PUBLIC brume_context brume_scene PRIVATE brume_io fmt::fmt TBB::tbb Threads::Threads)
 brume_folder_library(brume_reference reference)
-target_link_libraries(brume_reference PUBLIC brume_demo brume_scene PRIVATE brume_io fmt::fmt TBB::tbb Threads::Threads)
+target_link_libraries(brume_reference PUBLIC brume_demo brume_scene brume_voxel PRIVATE brume_io fmt::fmt TBB::tbb Threads::Threads)
+# The asset pipeline: VDB import, recipes, distance fields, tiling, block encoders, noise.
+brume_folder_library(brume_assets assets)
+target_link_libraries(brume_assets PUBLIC brume_voxel brume_core
+                      PRIVATE brume_io fmt::fmt nlohmann_json::nlohmann_json OpenVDB::openvdb TBB::tbb Threads::Threads)
 brume_folder_library(brume_compare compare)
 target_link_libraries(brume_compare PUBLIC brume_io PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 brume_folder_library(brume_app app)
-target_link_libraries(brume_app PUBLIC brume_demo brume_reference brume_compare brume_io brume_atmosphere_model
+target_link_libraries(brume_app PUBLIC brume_demo brume_reference brume_compare brume_io brume_atmosphere_model brume_assets
                       PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 
 # Everything, for the CLI, the tests and the benchmarks.
@@ -71,6 +79,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp
                    DEPENDS ${layered_sources} ${PROJECT_SOURCE_DIR}/cmake/BrumeLayering.cmake
                    COMMENT "layering of src/")
 add_custom_target(brume_layering ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp)
-foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_context)
+foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_context brume_voxel)
     add_dependencies(${t} brume_layering)
 endforeach()
