@@ -3,14 +3,16 @@
 #   cmake -DSOURCE_DIR=<repo> -DSTAMP=<file> -P BrumeLayering.cmake
 # A violation fails the build naming the file, the include and what the folder may use.
 #
-# The runtime an engine links: gpu <- core <- atmosphere <- froxel <- context. Features
+# The runtime an engine links: gpu <- core <- atmosphere <- froxel <- context, with
+# core <- composite <- context and core <- voxel beside them. Features
 # never reach each other's internals except through these edges, nor any tool.
 cmake_minimum_required(VERSION 3.25)
 set(allowed_gpu "")
 set(allowed_core "gpu")
 set(allowed_atmosphere "core;gpu")
 set(allowed_froxel "atmosphere;core;gpu")
-set(allowed_context "froxel;atmosphere;core;gpu")
+set(allowed_composite "core;gpu")
+set(allowed_context "composite;froxel;atmosphere;core;gpu")
 set(allowed_voxel "core;gpu")
 # Tools.
 set(allowed_io "gpu")
@@ -21,7 +23,7 @@ set(allowed_assets "voxel;core;gpu;io")
 set(allowed_demo "core;gpu;io;scene")
 set(allowed_reference "demo;froxel;atmosphere;voxel;core;gpu;io;scene")
 set(allowed_compare "io;gpu")
-set(allowed_app "demo;reference;compare;context;atmosphere;assets;voxel;core;gpu;io;scene")
+set(allowed_app "demo;reference;compare;context;composite;atmosphere;assets;voxel;core;gpu;io;scene")
 
 set(failures "")
 file(GLOB folders RELATIVE ${SOURCE_DIR}/src ${SOURCE_DIR}/src/*)

@@ -3,7 +3,7 @@
 # includes too). Files ending in _test.cpp are tests (tests/CMakeLists.txt builds them).
 #
 #   the runtime an engine links (brume::runtime): gpu <- core <- atmosphere <- froxel <- context,
-#   and core <- voxel
+#   core <- composite <- context, and core <- voxel
 #   tools: scene, io, atmosphere_model, assets, reference, compare, demo, app
 function(brume_folder_library name folder)
     cmake_parse_arguments(ARG "" "" "EXCLUDE" ${ARGN})
@@ -36,8 +36,11 @@ brume_folder_library(brume_atmosphere atmosphere EXCLUDE atmosphere_model.cpp)
 target_link_libraries(brume_atmosphere PUBLIC brume_core PRIVATE fmt::fmt)
 brume_folder_library(brume_froxel froxel)
 target_link_libraries(brume_froxel PUBLIC brume_atmosphere brume_core PRIVATE fmt::fmt)
+# The composite: Brume's layers over the engine's colour.
+brume_folder_library(brume_composite composite)
+target_link_libraries(brume_composite PUBLIC brume_core PRIVATE fmt::fmt)
 brume_folder_library(brume_context context)
-target_link_libraries(brume_context PUBLIC brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
+target_link_libraries(brume_context PUBLIC brume_composite brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
 # Voxel fog: the baked model format (read by tile), tile layout and block decoding.
 brume_folder_library(brume_voxel voxel)
 target_link_libraries(brume_voxel PUBLIC brume_core PRIVATE fmt::fmt)
@@ -79,6 +82,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp
                    DEPENDS ${layered_sources} ${PROJECT_SOURCE_DIR}/cmake/BrumeLayering.cmake
                    COMMENT "layering of src/")
 add_custom_target(brume_layering ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp)
-foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_context brume_voxel)
+foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_composite brume_context brume_voxel)
     add_dependencies(${t} brume_layering)
 endforeach()

@@ -204,9 +204,11 @@ public:
     const VolumetricsOptions& options() const;
     const VolumetricsDesc& desc() const;
 
-    // Per pixel, after a recorded frame with the froxel volume: rgb the light the fog and
-    // air add in front of each pixel (cd/m^2), a its froxel slice; rgb the transmittance.
-    // Throws brume::Error before the first such frame.
+    // The fog layer, per pixel, after a recorded frame with the froxel volume: rgb the light
+    // the fog and the air within the volume's range add in front of each pixel (pre-exposed
+    // like the colour: cd/m^2 x frame.exposure), a its froxel slice; rgb the transmittance to
+    // it. The composite applied it as colour T + L, after the sky layer. Throws brume::Error
+    // when the last recorded frame had no froxel volume.
     gpu::Image& fog_in_scatter();
     gpu::Image& fog_transmittance();
 

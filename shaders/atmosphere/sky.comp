@@ -13,11 +13,15 @@ layout(set = 0, binding = 2) uniform sampler3D rayleigh_lut;
 layout(set = 0, binding = 3) uniform sampler3D mie_lut;
 layout(set = 0, binding = 4) uniform sampler3D multiple_lut;
 layout(r32f, set = 0, binding = 5) readonly uniform image2D depth;
-layout(rgba16f, set = 0, binding = 6) uniform image2D color;
+// The sky layer the composite applies behind the fog: per pixel the light the air beyond
+// the froxel volume adds (pre-exposed; the sky itself where no surface is) and the
+// transmittance through that air (0 over the sky, which replaces the engine's background).
+layout(rgba16f, set = 0, binding = 6) writeonly uniform image2D sky_in_scatter;
 layout(std140, set = 0, binding = 7) uniform Sky { SkyConstants sky; };
 layout(set = 0, binding = 8) uniform sampler2D sky_irradiance_lut;
 layout(set = 0, binding = 9) uniform sampler2D multiple_scattering_lut;
 layout(set = 0, binding = 10) uniform sampler2DArray cascades;  // the host's, any depth or float format
+layout(rgba16f, set = 0, binding = 11) writeonly uniform image2D sky_transmittance;
 
 vec3 br_transmittance_lut(vec2 uv) { return textureLod(transmittance_lut, uv, 0.0f).rgb; }
 #define BR_ATMOSPHERE_SCATTERING_LUT
@@ -44,14 +48,18 @@ void main() {
     bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
     bool moon_key = sky.cascade_light.w > 0.5f;  // the cascades follow the moon
     // With the froxel volume, the air up to its far end is the volume's: this pass starts
-    // there (and leaves nearer surfaces alone).
+    // there (and adds nothing in front of nearer surfaces).
     float cos_view = dot(dir, vec3(sky.camera_forward));
     float t_start = sky.cascade_params.w / cos_view;
     if (device_depth > 0.0f) {
         // Opaque: the air in front of the surface, the in-scatter of the cascades' light
         // shadowed by the scene (so no Mie halo shows through mountains).
         float t_surface = sky.camera_forward.w / device_depth / cos_view;
-        if (t_surface <= t_start) return;
+        if (t_surface <= t_start) {
+            imageStore(sky_in_scatter, pixel, vec4(0.0f));
+            imageStore(sky_transmittance, pixel, vec4(1.0f));
+            return;
+        }
         vec3 start = p + dir * t_start;
         uint steps = uint(sky.cascade_params.y);
         vec3 transmittance;
@@ -62,10 +70,9 @@ void main() {
             in_scatter += atmosphere_in_scatter_march(
                 atm, start, dir, t_surface - t_start, vec3(sky.moon_direction),
                 vec3(sky.moon_illuminance), steps, false, moon_key, transmittance);
-        vec3 surface = imageLoad(color, pixel).rgb;
         // The colour is pre-exposed (sky.cascade_map.w): so is the light added to it.
-        imageStore(color, pixel,
-                   vec4(min(surface * transmittance + in_scatter * sky.cascade_map.w, vec3(65504.0f)), 1.0f));
+        imageStore(sky_in_scatter, pixel, vec4(min(in_scatter * sky.cascade_map.w, vec3(65504.0f)), 0.0f));
+        imageStore(sky_transmittance, pixel, vec4(transmittance, 1.0f));
         return;
     }
     // Sky: scattered light of all orders, marched along the ray with the exact azimuth
@@ -99,5 +106,6 @@ void main() {
     }
     // The sun's disk is ~1e9 cd/m^2: pre-exposed (x ~5e-5 by day) it fits a half float; at a
     // brighter exposure it clamps at the largest (65504), so that it saturates, never Inf.
-    imageStore(color, pixel, vec4(min(L * sky.cascade_map.w, vec3(65504.0f)), 1.0f));
+    imageStore(sky_in_scatter, pixel, vec4(min(L * sky.cascade_map.w, vec3(65504.0f)), 0.0f));
+    imageStore(sky_transmittance, pixel, vec4(0.0f, 0.0f, 0.0f, 1.0f));
 }

@@ -17,10 +17,12 @@ layout(std430, set = 0, binding = 2) readonly buffer Lights { GpuPointLight ligh
 layout(std140, set = 0, binding = 3) uniform Sky { SkyConstants sky; };
 layout(set = 0, binding = 4) uniform sampler2DArray cascades;  // the host's, any depth or float format
 layout(r32f, set = 0, binding = 5) readonly uniform image2D scene_depth;  // reverse-Z
-layout(rgba16f, set = 0, binding = 6) uniform image2D color;
+// The fog layer, as froxel/apply.comp writes it (a: the froxel slice of the pixel's depth).
+layout(rgba16f, set = 0, binding = 6) writeonly uniform image2D fog_in_scatter;
 layout(std430, set = 0, binding = 7) readonly buffer Bins { uvec2 bins[]; };  // offset, count
 layout(std430, set = 0, binding = 8) readonly buffer BinEntries { uint bin_entries[]; };
 layout(std430, set = 0, binding = 9) readonly buffer Density { uint density_words[]; };  // 4 texels each
+layout(rgba16f, set = 0, binding = 10) writeonly uniform image2D fog_transmittance;
 layout(push_constant) uniform Push { uint steps; } push;
 
 GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
@@ -64,7 +66,8 @@ void main() {
         integrate_step_froxel(vec3(in_scatter), vec3(extinction) * (1.0f / BR_FROXEL_MEDIA_SCALE),
                               (d1 - d0) * metres_per_depth, L, T);
     }
-    vec3 c = imageLoad(color, pixel).rgb;
     // L is pre-exposed like the colour.
-    imageStore(color, pixel, vec4(min(c * T + L, vec3(65504.0f)), 1.0f));
+    float slice = floor(z_end * float(froxel.grid.z));
+    imageStore(fog_in_scatter, pixel, vec4(min(L, vec3(65504.0f)), min(slice, float(froxel.grid.z) - 1.0f)));
+    imageStore(fog_transmittance, pixel, vec4(T, 1.0f));
 }

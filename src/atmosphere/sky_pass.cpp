@@ -54,7 +54,8 @@ shd::SkyConstants SkyPass::constants(const CameraState& camera, std::uint32_t wi
 }
 
 void SkyPass::record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyConstants& constants,
-                     gpu::Image& depth, gpu::Image& color, gpu::Image& cascades) {
+                     gpu::Image& depth, gpu::Image& sky_in_scatter, gpu::Image& sky_transmittance,
+                     gpu::Image& cascades) {
     rec.update_buffer(constants_, &constants, sizeof(constants));
     gpu::ScopedPass pass(rec, "atmosphere sky");
     auto& p = context_.pipeline("atmosphere/sky");
@@ -66,7 +67,8 @@ void SkyPass::record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyCon
                   {"mie_lut", &set.mie},
                   {"multiple_lut", &set.multiple},
                   {"depth", &depth},
-                  {"color", &color},
+                  {"sky_in_scatter", &sky_in_scatter},
+                  {"sky_transmittance", &sky_transmittance},
                   {"sky", &constants_},
                   {"sky_irradiance_lut", &set.sky_irradiance},
                   {"multiple_scattering_lut", &set.multiple_scattering},

@@ -1,7 +1,7 @@
-// The sky pass: over the host's colour, every pixel its depth marks as sky (0) gets the
-// atmosphere's radiance for the sun and the moon, their disks included, from the tables
-// of AtmosphereLuts; opaque pixels get aerial perspective, the sun's in-scatter shadowed
-// by the host's sun cascades.
+// The sky pass: the sky layer the composite applies over the engine's colour. Every pixel
+// its depth marks as sky (0) gets the atmosphere's radiance for the sun and the moon, their
+// disks included, from the tables of AtmosphereLuts; opaque pixels get aerial perspective,
+// the sun's in-scatter shadowed by the host's sun cascades.
 #pragma once
 
 #include "atmosphere/atmosphere_luts.h"
@@ -27,18 +27,21 @@ public:
     // every point); 0: they read the 3D tables, which hold the mean over azimuths (Elek
     // 2009): three texture reads instead of the march, but wrong towards and away from a
     // low sun (docs/pipeline.md). start_depth_m: the view-axis depth where the pass starts
-    // (the froxel volume's far end when it holds the air in front; nearer surfaces are
-    // then left alone), else 0.
+    // (the froxel volume's far end when it holds the air in front; nearer surfaces then get
+    // nothing), else 0.
     static shd::SkyConstants constants(const CameraState& camera, std::uint32_t width,
                                        std::uint32_t height, const ShadowCascades& cascades,
                                        const SunDesc& sun, const MoonDesc& moon,
                                        std::uint32_t sky_steps, float start_depth_m = 0.0f,
                                        float exposure = 1.0f);
 
-    // depth: Brume's R32_SFLOAT reverse-Z (0 = sky); color: R16G16B16A16_SFLOAT, read and
-    // written; cascades: the host's (a 2D array image, sampled).
+    // depth: Brume's R32_SFLOAT reverse-Z (0 = sky); the layer, both R16G16B16A16_SFLOAT and
+    // written whole: sky_in_scatter the light added in front of each pixel (pre-exposed; the
+    // sky where no surface is), sky_transmittance the transmittance through that air (0 over
+    // the sky); cascades: the host's (a 2D array image, sampled).
     void record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyConstants& constants,
-                gpu::Image& depth, gpu::Image& color, gpu::Image& cascades);
+                gpu::Image& depth, gpu::Image& sky_in_scatter, gpu::Image& sky_transmittance,
+                gpu::Image& cascades);
 
 private:
     gpu::Context& context_;

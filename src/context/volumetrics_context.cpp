@@ -3,8 +3,11 @@
 //   1. depth convert        the engine's depth -> Brume's reverse-Z infinite depth
 //   2. colour copy          ColorOutput::separate only: the engine's colour -> output
 //   3. atmosphere tables    when the atmosphere, sun or moon changed (atmosphere/)
-//   4. sky                  sky pixels, and the air beyond the froxel volume (atmosphere/)
-//   5. froxel volume        depth, populate, in-scatter, integrate, apply (froxel/)
+//   4. sky                  the sky layer: sky pixels, the air beyond the froxel volume
+//                           (atmosphere/)
+//   5. froxel volume        depth, populate, in-scatter, integrate, apply -> the fog layer
+//                           (froxel/)
+//   6. composite            the layers over the engine's colour, far to near (composite/)
 // build_graph() declares them in a core::FrameGraph; record() checks the frame, fills the
 // constants and uploads, and executes the graph.
 #include "brume/volumetrics.h"
@@ -14,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "composite/composite_pass.h"
 #include "context/depth_convert_pass.h"
 #include "context/frame_check.h"
 #include "context/volumetrics_state.h"
@@ -102,22 +106,64 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
             [&s](gpu::Recorder& rec, core::PassResources&) {
                 s.atmosphere_luts->record_update(rec);
             });
-    // 4. The sky and the air beyond the froxel volume.
-    if (shape.sky)
+    // The layers the composite applies: each the light added in front of a pixel and the
+    // transmittance through it, at the output size.
+    auto layer = [&](const char* name, core::Lifetime lifetime) {
+        core::GraphImageDesc d;
+        d.name = name;
+        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+        return g.create_image(d, lifetime);
+    };
+    s.sky_in_scatter = s.sky_transmittance = s.fog_in_scatter = s.fog_transmittance = {};
+    // 4. The sky layer: the sky, and the air beyond the froxel volume.
+    if (shape.sky) {
+        s.sky_in_scatter = layer("sky in-scatter", core::Lifetime::transient);
+        s.sky_transmittance = layer("sky transmittance", core::Lifetime::transient);
         g.add_pass(
             "atmosphere sky",
             [&](core::PassBuilder& b) {
                 b.read(s.brume_depth);
                 b.read(s.cascades);
+                b.write(s.sky_in_scatter);
+                b.write(s.sky_transmittance);
+            },
+            [&s](gpu::Recorder& rec, core::PassResources& r) {
+                s.sky_pass->record(rec, *s.atmosphere_luts, s.sky, r.image(s.brume_depth),
+                                   r.image(s.sky_in_scatter), r.image(s.sky_transmittance),
+                                   r.image(s.cascades));
+            });
+    }
+    // 5. The froxel volume: the fog layer, the media and the air in front of every pixel up
+    //    to 10 km. Kept after the frame: the engine may read it (fog_in_scatter()).
+    if (shape.froxels) {
+        s.fog_in_scatter = layer("fog in-scatter", core::Lifetime::persistent);
+        s.fog_transmittance = layer("fog transmittance", core::Lifetime::persistent);
+        s.froxels->declare(g, {s.brume_depth, s.cascades, s.fog_in_scatter, s.fog_transmittance},
+                           shape.brute_force_steps);
+    }
+    // 6. The composite: the one pass that writes the engine's colour (or the output).
+    if (shape.sky || shape.froxels)
+        g.add_pass(
+            "composite",
+            [&](core::PassBuilder& b) {
+                if (shape.sky) {
+                    b.read(s.sky_in_scatter);
+                    b.read(s.sky_transmittance);
+                }
+                if (shape.froxels) {
+                    b.read(s.fog_in_scatter);
+                    b.read(s.fog_transmittance);
+                }
                 b.read_write(target);
             },
             [&s, target](gpu::Recorder& rec, core::PassResources& r) {
-                s.sky_pass->record(rec, *s.atmosphere_luts, s.sky, r.image(s.brume_depth),
-                                   r.image(target), r.image(s.cascades));
+                composite::CompositeLayers layers;
+                if (s.shape.sky)
+                    layers.sky = {&r.image(s.sky_in_scatter), &r.image(s.sky_transmittance)};
+                if (s.shape.froxels)
+                    layers.fog = {&r.image(s.fog_in_scatter), &r.image(s.fog_transmittance)};
+                composite::record_composite_pass(rec, layers, r.image(target));
             });
-    // 5. The froxel volume: the media and the air in front of every pixel, up to 10 km.
-    if (shape.froxels)
-        s.froxels->declare(g, {s.brume_depth, s.cascades, target}, shape.brute_force_steps);
     g.compile();
     s.shape = shape;
     s.graph_built = true;
@@ -282,9 +328,8 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     s.graph->execute(rec);
 
     // The engine's images, and the AOVs it may read, are handed back as the frame asks.
-    gpu::Image* in_scatter =
-        shape.froxels && shape.brute_force_steps == 0 ? &s.froxels->aov_in_scatter() : nullptr;
-    gpu::Image* transmittance = in_scatter ? &s.froxels->aov_transmittance() : nullptr;
+    gpu::Image* in_scatter = shape.froxels ? &s.graph->image(s.fog_in_scatter) : nullptr;
+    gpu::Image* transmittance = shape.froxels ? &s.graph->image(s.fog_transmittance) : nullptr;
     for (gpu::Image* image :
          {frame.depth, frame.color, frame.output, frame.cascades.image, in_scatter, transmittance})
         if (image)
@@ -296,14 +341,19 @@ void VolumetricsContext::reset_history() {
     state_->froxel_history_reset = true;
 }
 
+static gpu::Image& fog_layer(VolumetricsState& s, core::GraphImage image, const char* what) {
+    if (!s.graph_built || !s.shape.froxels)
+        throw Error(
+            fmt::format("{}: the last recorded frame had no froxel volume (no fog, fog "
+                        "volumes or atmosphere, or froxel fog off)",
+                        what));
+    return s.graph->image(image);
+}
 gpu::Image& VolumetricsContext::fog_in_scatter() {
-    if (!state_->froxels) throw Error("no fog or atmosphere has been recorded: no in-scatter AOV");
-    return state_->froxels->aov_in_scatter();
+    return fog_layer(*state_, state_->fog_in_scatter, "fog_in_scatter");
 }
 gpu::Image& VolumetricsContext::fog_transmittance() {
-    if (!state_->froxels)
-        throw Error("no fog or atmosphere has been recorded: no transmittance AOV");
-    return state_->froxels->aov_transmittance();
+    return fog_layer(*state_, state_->fog_transmittance, "fog_transmittance");
 }
 
 }  // namespace brume

@@ -43,6 +43,8 @@ struct VolumetricsState {
     bool graph_built = false;
     core::GraphImage host_depth, color, output, cascades;  // the engine's
     core::GraphImage brume_depth;  // the engine's depth as Brume's reverse-Z infinite R32
+    // The layers the composite applies (composite/composite_pass.h), when the frame has them.
+    core::GraphImage sky_in_scatter, sky_transmittance, fog_in_scatter, fog_transmittance;
     gpu::Buffer depth_conversion;  // its map's constants, this frame's in `conversion`
     shd::DepthConversion conversion{};
     // Bound where the engine gives no cascades: a 1x1 map that shadows nothing.

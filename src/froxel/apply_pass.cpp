@@ -2,10 +2,9 @@
 
 namespace brume::froxel {
 
-// The host's colour seen through the integrated volume at each pixel's depth
-// (froxel/apply.comp).
+// The fog layer: the integrated volume at each pixel's depth (froxel/apply.comp).
 void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth,
-                       gpu::Image& color, gpu::Image& aov_in_scatter, gpu::Image& aov_transmittance,
+                       gpu::Image& fog_in_scatter, gpu::Image& fog_transmittance,
                        std::uint32_t width, std::uint32_t height) {
     gpu::ScopedPass pass(rec, "froxel apply");
     auto& p = rec.context().pipeline("froxel/apply");
@@ -14,9 +13,8 @@ void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& s
                   {"integrated_scatter", &r.scatter},
                   {"integrated_transmittance", &r.extinction},
                   {"scene_depth", &scene_depth},
-                  {"color", &color},
-                  {"aov_in_scatter", &aov_in_scatter},
-                  {"aov_transmittance", &aov_transmittance}},
+                  {"fog_in_scatter", &fog_in_scatter},
+                  {"fog_transmittance", &fog_transmittance}},
                  nullptr, 0, p.groups_for({width, height, 1}));
 }
 

@@ -403,22 +403,14 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         d.extent = size;
         return graph.create_image(d, lifetime);
     };
-    // The AOVs follow the output size (a resolution scale of 1); the rest the froxel grid.
-    auto screen = [&](const char* name) {
-        core::GraphImageDesc d;
-        d.name = name;
-        d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
-        return graph.create_image(d, Lifetime::persistent);
-    };
-    aov_in_scatter_ = screen("fog in-scatter AOV");
-    aov_transmittance_ = screen("fog transmittance AOV");
     if (brute_force_steps > 0) {
         graph.add_pass(
             "froxel brute-force march",
             [&](core::PassBuilder& b) {
                 b.read(in.depth);
                 b.read(in.cascades);
-                b.read_write(in.target);
+                b.write(in.in_scatter);
+                b.write(in.transmittance);
             },
             [this, brute_force_steps](gpu::Recorder& rec, core::PassResources& g) {
                 gpu::ScopedPass pass(rec, "froxel brute-force march");
@@ -432,7 +424,8 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
                               {"cascades", &g.image(inputs_.cascades),
                                rec.context().nearest_clamp_sampler()},
                               {"scene_depth", &g.image(inputs_.depth)},
-                              {"color", &g.image(inputs_.target)},
+                              {"fog_in_scatter", &g.image(inputs_.in_scatter)},
+                              {"fog_transmittance", &g.image(inputs_.transmittance)},
                               {"bins", &bin_buffer_},
                               {"bin_entries", &bin_entry_buffer_},
                               {"density", &density_buffer_}},
@@ -507,15 +500,13 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
             b.read(scatter_);
             b.read(extinction_);
             b.read(in.depth);
-            b.read_write(in.target);
-            b.write(aov_in_scatter_);
-            b.write(aov_transmittance_);
+            b.write(in.in_scatter);
+            b.write(in.transmittance);
         },
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
-            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.target),
-                              g.image(aov_in_scatter_), g.image(aov_transmittance_), width_,
-                              height_);
+            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.in_scatter),
+                              g.image(inputs_.transmittance), width_, height_);
             changed_ = 0;
         });
 }

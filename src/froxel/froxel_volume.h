@@ -5,10 +5,10 @@
 // and the cascades' light visibility at a jittered point, accumulated over frames),
 // in-scatter & extinction (the directional lights through the phase function, the
 // atmosphere's air; never accumulated), integrate (front to back per column) and apply
-// (the host's colour seen through the volume at each pixel's depth).
+// (the fog layer: the volume at each pixel's depth, which the composite applies).
 //
-// The class owns the volume's images and history; it reads the host's depth, colour and
-// shadow cascades and records into the host's command buffer.
+// The class owns the volume's images and history; it reads the host's depth and shadow
+// cascades and records into the host's command buffer.
 #pragma once
 
 #include <array>
@@ -102,7 +102,11 @@ struct FroxelFrame {
 struct FroxelGraphInputs {
     core::GraphImage depth;     // Brume's R32 reverse-Z depth (the converted host depth)
     core::GraphImage cascades;  // the host's cascades of the sky constants' light
-    core::GraphImage target;    // RGBA16F colour the apply composites over (read and written)
+    // The fog layer the apply writes whole (RGBA16F at the output size): rgb the light the
+    // volume adds in front of each pixel (pre-exposed), a the froxel slice of its depth; rgb
+    // the transmittance to it. The composite applies it as colour T + L.
+    core::GraphImage in_scatter;
+    core::GraphImage transmittance;
 };
 
 class FroxelVolume {
@@ -144,10 +148,6 @@ public:
     gpu::Image& phase() { return graph().image(phase_); }
     gpu::Image& integrated_scatter() { return graph().image(scatter_); }
     gpu::Image& integrated_transmittance() { return graph().image(extinction_); }
-    // Per pixel (after record): rgb the light the volume adds in front (cd/m^2), a the
-    // slice index of the pixel's depth; and rgb the transmittance to it.
-    gpu::Image& aov_in_scatter() { return graph().image(aov_in_scatter_); }
-    gpu::Image& aov_transmittance() { return graph().image(aov_transmittance_); }
 
     // Fills the constants of a frame (what record() uploads); for the CPU references.
     shd::FroxelConstants make_constants(const FroxelFrame& frame) const;
@@ -185,7 +185,6 @@ private:
     core::FrameGraph* graph_ = nullptr;
     FroxelGraphInputs inputs_;
     core::GraphImage column_depth_, froxel_depth_, media_, radiance_, phase_, scatter_, extinction_;
-    core::GraphImage aov_in_scatter_, aov_transmittance_;
     const FroxelFrame* frame_ = nullptr;  // the frame being recorded (prepare to execute)
     // What changed since the last recorded frame (FroxelConstants::exposure.w).
     static constexpr std::uint32_t k_lights_changed = 1, k_volumes_changed = 2;

@@ -220,8 +220,9 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     const io::ImageRGBA32F out = test::read_radiance(host);
     cpu.integrated_scatter = &L;
     cpu.integrated_transmittance = &T;
-    const io::ImageRGBA32F aov_l = io::read_image_rgba(ctx(), fv.aov_in_scatter());
-    const io::ImageRGBA32F aov_t = io::read_image_rgba(ctx(), fv.aov_transmittance());
+    // The fog layer (pre-exposed like the colour) the composite applied.
+    const io::ImageRGBA32F aov_l = io::read_image_rgba(ctx(), st.volumetrics->fog_in_scatter());
+    const io::ImageRGBA32F aov_t = io::read_image_rgba(ctx(), st.volumetrics->fog_transmittance());
     float worst_aov = 0.0f, aov_max = 0.0f;
     for (std::size_t i = 0; i < aov_l.pixel_count(); ++i)
         for (int c = 0; c < 3; ++c) aov_max = std::max(aov_max, aov_l.pixels[i * 4 + c]);
@@ -240,8 +241,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
                            float(grid.z));
             EXPECT_EQ(aov_l.at(x, y)[3], std::min(slice, float(grid.z) - 1.0f)) << x << " " << y;
             for (int c = 0; c < 3; ++c) {
-                worst_aov = std::max(worst_aov, rel(aov_l.at(x, y)[c], l[c] / cpu.froxel.exposure.x,
-                                                    1e-3f * aov_max));
+                worst_aov = std::max(worst_aov, rel(aov_l.at(x, y)[c], l[c], 1e-3f * aov_max));
                 worst_aov = std::max(worst_aov, std::abs(aov_t.at(x, y)[c] - t[c]));
                 const float want = lit.at(x, y)[c] * t[c] + l[c] / cpu.froxel.exposure.x;
                 // lavapipe's trilinear weights have 8 fractional bits: 2e-3 of a texel step.

@@ -89,11 +89,14 @@ TEST_F(FroxelPhysics, ConstantAmbientGivesAlbedoTimesOneMinusTransmittance) {
                 L.texels.size() / 4, min_T);
     EXPECT_LT(worst, 3e-3f);
     EXPECT_LT(min_T, 0.05f) << "the test should cover thick media";
-    // Every pixel (sky, background A) lies between rho A (opaque fog) and A (none).
+    // Every pixel (sky, background A) lies between rho A (opaque fog) and A (none): colour
+    // T + L with L within the froxels' 3e-3 of rho A (1 - T) above, then three more half
+    // roundings of 2^-11 (the fog layer's L and T, the composite's colour): 4.5e-3.
+    const float pixel_tolerance = 3e-3f + 3.0f * 0.00048828125f;
     for (std::size_t i = 0; i < image.pixel_count(); ++i)
         for (int c = 0; c < 3; ++c) {
-            EXPECT_GE(image.pixels[i * 4 + c], want_scale * (1.0f - 2e-3f));
-            EXPECT_LE(image.pixels[i * 4 + c], 1000.0f * (1.0f + 2e-3f));
+            EXPECT_GE(image.pixels[i * 4 + c], want_scale * (1.0f - pixel_tolerance));
+            EXPECT_LE(image.pixels[i * 4 + c], 1000.0f * (1.0f + pixel_tolerance));
         }
 }
 
