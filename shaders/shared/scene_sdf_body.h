@@ -160,7 +160,16 @@ float trace_scene(vec3 origin, vec3 dir, float t_min, float t_max, uint max_step
         step = d * omega;
         previous_radius = d;
         t += step;
-        if (t > t_max) return -1.0f;
+        if (t > t_max) {
+            if (omega <= 1.0f) return -1.0f;
+            // A relaxed step past the ray's end may also have passed a surface before it
+            // (a steep ray through a thin bounding box): take the plain step instead.
+            t -= step * (1.0f - 1.0f / omega);
+            omega = 1.0f;
+            step = 0.0f;
+            previous_radius = 0.0f;
+            if (t > t_max) return -1.0f;
+        }
     }
     return d < 0.01f * t ? t : -1.0f;
 }

@@ -19,7 +19,7 @@ namespace {
 
 class FroxelAtmosphere : public test::GpuTest {};
 
-// Measured: mean relative difference 0.43% on the wall, 0.53% in the sky, worst pixel 9.4% (at
+// Measured: mean relative difference 0.47% on the wall, 0.63% in the sky, worst pixel 4.1% (at
 // the wall's top edge, across one froxel column); 2%, 2% and 15% allowed.
 TEST_F(FroxelAtmosphere, AerialPerspectiveAgreesWithThePerPixelMarch) {
     Scene s = scene::load_scene_file(test::test_scene_path("atmosphere_sunset.json"));

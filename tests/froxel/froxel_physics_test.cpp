@@ -106,7 +106,7 @@ TEST_F(FroxelPhysics, ConstantAmbientGivesAlbedoTimesOneMinusTransmittance) {
 // averages the jittered samples). What differs: the froxel columns' rays against the
 // pixel's (the cubic B-spline across columns, most where T changes fastest, near the
 // horizon), the mean of jittered extinctions (exp of a mean exceeds the mean of exps),
-// half floats. Measured mean |error| 2.3e-3 and worst 1.8e-2 (at the wall's top edge, a
+// half floats. Measured mean |error| 2.4e-3 and worst 1.85e-2 (at the wall's top edge, a
 // depth discontinuity across one column): 5e-3 and 4e-2 allowed.
 TEST_F(FroxelPhysics, HeightFogTransmittanceMatchesTheClosedFormPerPixel) {
     Scene s = empty_fog_scene();
