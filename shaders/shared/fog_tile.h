@@ -33,6 +33,23 @@ BR_INLINE vec3 fog_tile_uv(vec3 local) { return (clamp(local, vec3(0.0f), vec3(f
 // Tiles needed along an axis for a lattice of n points (n >= 2): ceil((n - 1) / 15).
 BR_INLINE uint fog_tiles_for_points(uint n) { return (max(n, 2u) - 1u + FOG_TILE_SPAN - 1u) / FOG_TILE_SPAN; }
 
+// ---- Layers ------------------------------------------------------------------------------
+// A tile layer is block-compressed as 16 z-slices of 4 x 4 blocks of 4 x 4 texels (the 4x4x1
+// blocks of a 3D BC image): block (bx, by, z) is number z * 16 + by * 4 + bx, and a texel's
+// place inside its block is row-major, x fastest.
+BR_CONST uint FOG_TILE_BLOCKS = 256u;  // blocks per layer
+
+BR_INLINE uint fog_tile_block_of(uvec3 texel) { return texel.z * 16u + (texel.y / 4u) * 4u + texel.x / 4u; }
+BR_INLINE uint fog_tile_texel_in_block(uvec3 texel) { return (texel.y % 4u) * 4u + texel.x % 4u; }
+
+// The signed distance layer holds distances clamped to +-range (metres) mapped to [0, 1]:
+// u = (d / range + 1) / 2, so 0.5 is the fog's surface. A baked model's range is
+// FOG_DISTANCE_RANGE_VOXELS voxels: beyond it a march steps at least range at a time anyway.
+BR_CONST float FOG_DISTANCE_RANGE_VOXELS = 4.0f;
+
+BR_INLINE float fog_distance_to_unorm(float d, float range) { return clamp(0.5f * (d / range + 1.0f), 0.0f, 1.0f); }
+BR_INLINE float fog_distance_from_unorm(float u, float range) { return (2.0f * u - 1.0f) * range; }
+
 BR_NAMESPACE_END
 
 #endif
