@@ -23,7 +23,7 @@ foreach(shader mesh.vert mesh.frag)
     list(APPEND embed_spv ${inc})
 endforeach()
 
-add_executable(brume_embed_example main.cpp raster.h ${embed_spv})
+add_executable(brume_embed_example main.cpp raster.h world.h ${embed_spv})
 target_include_directories(brume_embed_example PRIVATE ${embed_spv_dir})
 # Only the runtime an engine links: a dependency of it on a tool (OpenEXR, PNG, TBB, the
 # reference, the CLI) fails this link.

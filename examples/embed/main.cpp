@@ -15,7 +15,9 @@
 //
 // As a test (ctest embed.engine_stand_in_gets_fog_and_sky) it then checks the pictures
 // against the same frame without Brume and against closed forms (see check_showcase and
-// check_closed_form), and fails on any validation message or brume::Error.
+// check_closed_form), and fails on any validation message or brume::Error. With --dump it
+// also writes one frame of its world (world.h) for tests/embed/embed_vs_host_test.cpp, which
+// renders the same world through the demo host and compares what Brume added.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -51,12 +53,14 @@ const std::uint32_t k_mesh_frag[] =
     ;
 
 // Small enough for lavapipe (Mesa's CPU driver) to run the test in seconds.
-constexpr std::uint32_t k_width = 160, k_height = 90;
+using engine::k_far_m;
+using engine::k_fov_y;
+using engine::k_height;
+using engine::k_near_m;
+using engine::k_width;
 constexpr std::uint32_t k_cascade_count = 4, k_cascade_size = 512;
-constexpr float k_near_m = 0.1f, k_far_m = 1000.0f;  // the camera's forward-Z range
-constexpr float k_fov_y = 1.0471976f;                // 60 degrees
-constexpr float k_shadow_distance_m = 150.0f;        // where the last cascade ends
-constexpr std::uint32_t k_showcase_frames = 4;       // a moving camera; then one closed-form frame
+constexpr float k_shadow_distance_m = 150.0f;   // where the last cascade ends
+constexpr std::uint32_t k_showcase_frames = 4;  // a moving camera; then one closed-form frame
 constexpr VkFormat k_depth_format = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat k_color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
 
@@ -229,13 +233,11 @@ glm::mat4 forward_z_projection() {
     return p;
 }
 
-// A camera gliding past the boxes, a few metres above the ground, looking slightly up so
-// that the upper part of the picture is sky.
+// The camera of a frame of world.h's path.
 Camera camera_at(std::uint32_t frame) {
     Camera c;
-    const float x = -45.0f + 3.0f * float(frame), z = 48.0f - 1.5f * float(frame);
-    c.position = {x, engine::ground_height(x, z) + 4.0f, z};
-    c.view = glm::lookAtRH(c.position, glm::vec3(5.0f, 8.0f, -5.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+    c.position = engine::camera_position(frame);
+    c.view = glm::lookAtRH(c.position, engine::k_camera_target, glm::vec3(0.0f, 1.0f, 0.0f));
     c.projection = forward_z_projection();
     return c;
 }
@@ -323,11 +325,13 @@ std::vector<glm::vec4> decode_rgba16f(const void* base, VkDeviceSize offset) {
     return out;
 }
 
-Pictures read_pictures(const HostBuffer& readback) {
+// The fog layer's in-scatter is pre-exposed like the colour: the checks read it in cd/m^2.
+Pictures read_pictures(const HostBuffer& readback, float pre_exposure) {
     Pictures p;
     p.before = decode_rgba16f(readback.mapped, k_before_at);
     p.after = decode_rgba16f(readback.mapped, k_after_at);
     p.in_scatter = decode_rgba16f(readback.mapped, k_in_scatter_at);
+    for (glm::vec4& l : p.in_scatter) l = glm::vec4(glm::vec3(l) / pre_exposure, l.w);
     p.transmittance = decode_rgba16f(readback.mapped, k_transmittance_at);
     p.depth.resize(k_width * k_height);
     std::memcpy(p.depth.data(), static_cast<const std::byte*>(readback.mapped) + k_depth_at,
@@ -552,8 +556,43 @@ int check_closed_form(const Pictures& p, const Camera& camera, const brume::Fram
 
 }  // namespace
 
-int main() {
+// world.h's comparison dump of one frame's pictures; false (with a message) if it fails.
+bool write_dump(const char* path, const Pictures& p) {
+    std::FILE* file = std::fopen(path, "wb");
+    if (!file) {
+        std::fprintf(stderr, "embed: --dump %s: cannot open for writing\n", path);
+        return false;
+    }
+    const std::uint32_t size[2] = {k_width, k_height};
+    bool ok = std::fwrite(engine::k_dump_magic, 1, 8, file) == 8 &&
+              std::fwrite(size, sizeof(size), 1, file) == 1;
+    for (std::size_t i = 0; ok && i < p.depth.size(); ++i) {
+        const float v[engine::k_dump_floats_per_pixel] = {
+            p.depth[i],           p.in_scatter[i].r,    p.in_scatter[i].g,   p.in_scatter[i].b,
+            p.transmittance[i].r, p.transmittance[i].g, p.transmittance[i].b};
+        ok = std::fwrite(v, sizeof(v), 1, file) == 1;
+    }
+    ok = std::fclose(file) == 0 && ok;
+    if (!ok) std::fprintf(stderr, "embed: --dump %s: write failed\n", path);
+    return ok;
+}
+
+int main(int argc, char** argv) {
     const bool validation = std::getenv("BRUME_VALIDATION") != nullptr;
+    // --dump FILE [--sunless]: after its own checks, one more frame for the demo-host
+    // comparison (world.h): the showcase's first, as a cut, with the sun off if asked.
+    const char* dump_path = nullptr;
+    bool dump_sunless = false;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--dump") == 0 && i + 1 < argc) {
+            dump_path = argv[++i];
+        } else if (std::strcmp(argv[i], "--sunless") == 0) {
+            dump_sunless = true;
+        } else {
+            std::fprintf(stderr, "usage: %s [--dump FILE [--sunless]]\n", argv[0]);
+            return 2;
+        }
+    }
 
     // --- The engine's instance and device -----------------------------------------------
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
@@ -657,11 +696,9 @@ int main() {
                      VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
 
     engine::Mesh mesh;
-    engine::add_ground(mesh, 256.0f, 96, {0.25f, 0.22f, 0.18f});
-    engine::add_box(mesh, {0.0f, 0.0f}, {4.0f, 5.0f, 4.0f}, {0.6f, 0.6f, 0.6f});
-    engine::add_box(mesh, {18.0f, -12.0f}, {3.0f, 8.0f, 3.0f}, {0.7f, 0.5f, 0.4f});
-    engine::add_box(mesh, {-20.0f, -25.0f}, {6.0f, 3.0f, 5.0f}, {0.4f, 0.5f, 0.7f});
-    engine::add_box(mesh, {30.0f, 10.0f}, {2.0f, 2.0f, 2.0f}, {0.8f, 0.8f, 0.7f});
+    engine::add_ground(mesh, engine::k_ground_half_m, engine::k_ground_cells,
+                       engine::k_ground_albedo);
+    for (const engine::Box& box : engine::k_boxes) engine::add_box(mesh, box);
     const VkDeviceSize vertex_bytes = mesh.vertices.size() * sizeof(engine::Vertex);
     const VkDeviceSize index_bytes = mesh.indices.size() * sizeof(std::uint32_t);
     HostBuffer vertices =
@@ -743,33 +780,24 @@ int main() {
 
         // --- The engine's frames ----------------------------------------------------------
         Camera previous = camera_at(0);
-        for (std::uint32_t f = 0; f <= k_showcase_frames; ++f) {
+        const std::uint32_t frames = k_showcase_frames + 1 + (dump_path ? 1 : 0);
+        for (std::uint32_t f = 0; f < frames; ++f) {
             const bool closed_form = f == k_showcase_frames;
-            const Camera camera = camera_at(std::min(f, k_showcase_frames - 1));
+            const bool dump_frame = f == k_showcase_frames + 1;
+            const Camera camera =
+                dump_frame ? camera_at(0) : camera_at(std::min(f, k_showcase_frames - 1));
 
             // This frame's light and media, as plain data (brume/scene.h).
-            brume::SunDesc sun;
-            sun.direction =
-                glm::normalize(glm::vec3(0.35f, 0.85f, 0.25f));  // noon-ish, 58 degrees up
-            sun.illuminance_lux = 100000.0f;
+            brume::SunDesc sun = engine::sun();
+            if (dump_frame && dump_sunless) sun.illuminance_lux = 0.0f;
             brume::FrameMedia media;
-            media.sky_luminance = {3000.0f, 4000.0f, 6000.0f};
-            media.ground_luminance = {600.0f, 550.0f, 500.0f};
-            media.height_fog.enabled = true;
             brume::MediumVolume volume;
-            if (!closed_form) {
-                // The showcase: a thin valley fog, a denser fog box around the tall box,
-                // and the Earth's atmosphere (the sky, and the air in front of everything).
-                media.height_fog.density_per_m = 0.004f;
-                media.height_fog.falloff_per_m = 0.2f;
-                media.atmosphere.enabled = true;
-                volume.center = {18.0f, 5.0f, -12.0f};
-                volume.half_extents = {10.0f, 5.0f, 10.0f};
-                volume.sigma_s = glm::vec3(0.03f);
-                volume.sigma_a = glm::vec3(0.003f);
-                volume.falloff_m = 2.0f;
-                media.fog_volumes = std::span<const brume::MediumVolume>(&volume, 1);
-            } else {
+            engine::showcase_media(media, volume);
+            if (closed_form) {
+                media = {};
+                media.sky_luminance = {3000.0f, 4000.0f, 6000.0f};
+                media.ground_luminance = {600.0f, 550.0f, 500.0f};
+                media.height_fog.enabled = true;
                 // The closed-form frame: only a uniform fog lit only by the constant sky and
                 // ground (no sun, no atmosphere, no volume, no point lights), so that each
                 // pixel's transmittance is exp(-sigma_t distance) and its in-scatter
@@ -782,7 +810,7 @@ int main() {
             // The colour's pre-exposure (VolumetricsFrame::exposure: radiance x exposure is
             // what the colour stores), as engines keep it: a sunny day's EV100 14, so that
             // the sun's disk and highlights stay within half floats.
-            const float pre_exposure = 1.0f / (1.2f * 16384.0f);
+            const float pre_exposure = engine::k_pre_exposure;
             engine::MeshPush camera_push;
             camera_push.world_to_clip = camera.projection * camera.view;
             camera_push.sun_direction = glm::vec4(sun.direction, 0.0f);
@@ -917,8 +945,9 @@ int main() {
             frame.previous_camera = {previous.view, previous.projection, glm::vec2(0.0f)};
             // The first frame has no history; nor has the closed-form frame, whose media
             // are not the last frame's.
-            frame.camera_cut = f == 0 || closed_form;
-            frame.clock = {double(f) / 30.0, 1.0f / 30.0f, f, f};
+            frame.camera_cut = f == 0 || closed_form || dump_frame;
+            // The comparison frame jitters as the demo host's first frame does (index 0).
+            frame.clock = {double(f) / 30.0, 1.0f / 30.0f, dump_frame ? 0u : f, f};
             frame.exposure = frame.previous_exposure = pre_exposure;
             frame.sun = sun;
             frame.cascades.image = &brume_cascades;
@@ -956,8 +985,9 @@ int main() {
             check_vk(vkResetFences(device, 1, &fence), "vkResetFences");
             previous = camera;
 
-            const Pictures pictures = read_pictures(readback);
+            const Pictures pictures = read_pictures(readback, pre_exposure);
             failures += check_finite(pictures, f);
+            if (dump_frame && !write_dump(dump_path, pictures)) ++failures;
             if (f == k_showcase_frames - 1)
                 failures += check_showcase(pictures, camera, pre_exposure);
             if (closed_form) failures += check_closed_form(pictures, camera, media, pre_exposure);

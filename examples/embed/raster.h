@@ -15,6 +15,8 @@
 #include <vulkan/vulkan.h>
 #include <glm/glm.hpp>
 
+#include "world.h"
+
 namespace engine {
 
 struct Vertex {
@@ -39,21 +41,7 @@ struct MeshPush {
 };
 static_assert(sizeof(MeshPush) == 128);
 
-// The ground: a gentle heightfield, +/- 2 m over tens of metres.
-inline float ground_height(float x, float z) {
-    return 1.2f * std::sin(0.045f * x) * std::cos(0.06f * z) +
-           0.6f * std::sin(0.11f * x + 0.07f * z);
-}
-
-inline glm::vec3 ground_normal(float x, float z) {
-    const float dx = 1.2f * 0.045f * std::cos(0.045f * x) * std::cos(0.06f * z) +
-                     0.6f * 0.11f * std::cos(0.11f * x + 0.07f * z);
-    const float dz = -1.2f * 0.06f * std::sin(0.045f * x) * std::sin(0.06f * z) +
-                     0.6f * 0.07f * std::cos(0.11f * x + 0.07f * z);
-    return glm::normalize(glm::vec3(-dx, 1.0f, -dz));
-}
-
-// A square grid of cells x cells quads over [-half_size, half_size]^2.
+// The ground (world.h): a square grid of cells x cells quads over [-half_size, half_size]^2.
 inline void add_ground(Mesh& mesh, float half_size, std::uint32_t cells, glm::vec3 albedo) {
     const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
     for (std::uint32_t j = 0; j <= cells; ++j)
@@ -70,10 +58,9 @@ inline void add_ground(Mesh& mesh, float half_size, std::uint32_t cells, glm::ve
         }
 }
 
-// An axis-aligned box standing on the ground (sunk half a metre so no gap shows).
-inline void add_box(Mesh& mesh, glm::vec2 center_xz, glm::vec3 half, glm::vec3 albedo) {
-    const glm::vec3 c(center_xz.x, ground_height(center_xz.x, center_xz.y) + half.y - 0.5f,
-                      center_xz.y);
+// A box of world.h's.
+inline void add_box(Mesh& mesh, const Box& box) {
+    const glm::vec3 c = box.center(), half = box.half, albedo = box.albedo;
     for (int axis = 0; axis < 3; ++axis)
         for (float sign : {-1.0f, 1.0f}) {
             glm::vec3 n(0.0f);
