@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(BRUME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BRUME_TESTS "Build the test suite" ON)
 option(BRUME_BENCH "Build the benchmarks" ON)
+option(BRUME_FUZZ "Build the libFuzzer targets (clang; fuzz/README.md)" OFF)
 
 # Every dependency is a Debian package (see docs/overview.md for why each).
 find_package(Vulkan REQUIRED)
@@ -31,11 +32,21 @@ target_compile_options(brume_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
                                                 -Wno-missing-field-initializers
                                                 # GCC 12 reports std::string copies as
                                                 # overlapping at -O3 (GCC bug 105329).
-                                                -Wno-restrict)
+                                                $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(BRUME_FUZZ)
+    # The fuzz build (clang) shows clang's own warnings without failing on them.
+    target_compile_options(brume_warnings INTERFACE -Wno-error)
+endif()
 if(BRUME_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                         -fno-sanitize-recover=undefined)
     add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(BRUME_FUZZ)
+    # Coverage instrumentation and ASan for everything the fuzz targets reach.
+    add_compile_options(-fsanitize=address,fuzzer-no-link -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address)
 endif()
 
 include(cmake/BrumeShaders.cmake)
@@ -49,6 +60,7 @@ endif()
 add_subdirectory(shaders)
 add_subdirectory(src)
 add_subdirectory(tools/brume)
+add_subdirectory(fuzz)
 if(BRUME_TESTS)
     add_subdirectory(tests)
     add_subdirectory(examples/embed)

@@ -3,6 +3,8 @@
 
 BUILD       ?= build/release
 ASAN_BUILD  ?= build/asan
+FUZZ_BUILD  ?= build/fuzz
+FUZZ_SECONDS ?= 60
 JOBS        ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
@@ -11,14 +13,14 @@ PACKAGES := cmake ninja-build g++ pkg-config \
             libvulkan-dev glslc spirv-tools mesa-vulkan-drivers vulkan-validationlayers \
             libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev \
             libopenexr-dev libpng-dev libtbb-dev libopenvdb-dev libboost-iostreams-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev \
-            python3 python3-jsonschema clang-format
+            python3 python3-jsonschema clang-format clang libclang-rt-14-dev
 
 # A writable runtime dir keeps the Vulkan loader quiet; a persistent shader cache
 # saves lavapipe's LLVM compile of every pipeline on the second run.
 export XDG_RUNTIME_DIR ?= $(CURDIR)/build/xdg
 export MESA_SHADER_CACHE_DIR ?= $(CURDIR)/build/mesa-shader-cache
 
-.PHONY: demo test bench asan deps configure build clean format
+.PHONY: demo test bench soak fuzz asan deps configure build clean format
 
 demo: build
 	$(BUILD)/tools/brume/brume render --out out
@@ -28,6 +30,32 @@ test: build
 
 bench: build
 	$(BUILD)/bench/brume_bench
+	$(BUILD)/bench/brume_bake_bench
+	$(BUILD)/bench/brume_bc_bench
+
+# The long soak: 10,000 frames of every medium, resources changed every frame; memory
+# sampled every 1000 frames (bench/soak.cpp).
+soak: build
+	$(BUILD)/bench/brume_soak --frames 10000
+
+# The libFuzzer targets (fuzz/README.md), built with clang in a folder of their own and
+# run FUZZ_SECONDS each on a copy of their seed corpus; prints executions and coverage.
+fuzz: deps
+	@mkdir -p $(XDG_RUNTIME_DIR) $(MESA_SHADER_CACHE_DIR)
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DBRUME_FUZZ=ON -DBRUME_TESTS=OFF -DBRUME_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target \
+	  $$(for f in fuzz/*_fuzz.cpp; do echo fuzz_$$(basename $$f _fuzz.cpp); done)
+	@for f in fuzz/*_fuzz.cpp; do \
+	  n=$$(basename $$f _fuzz.cpp); mkdir -p $(FUZZ_BUILD)/corpus/$$n; \
+	  if [ -d fuzz/corpus/$$n ]; then cp -n fuzz/corpus/$$n/* $(FUZZ_BUILD)/corpus/$$n/ 2>/dev/null; fi; \
+	  echo "== fuzz_$$n, $(FUZZ_SECONDS) s"; \
+	  if ! $(FUZZ_BUILD)/fuzz/fuzz_$$n -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	       -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus/$$n > $(FUZZ_BUILD)/fuzz_$$n.log 2>&1; then \
+	    tail -40 $(FUZZ_BUILD)/fuzz_$$n.log; exit 1; fi; \
+	  grep -E "^#[0-9]+[[:space:]]+(INITED|DONE)|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb" \
+	    $(FUZZ_BUILD)/fuzz_$$n.log; \
+	done
 
 # Address + undefined-behaviour sanitizers over the whole test suite. Leaks are checked in
 # the tests that never load the Vulkan driver (label "cpu"): where lavapipe's LLVM JIT is

@@ -4,3 +4,24 @@ add_executable(brume_bench brume_bench.cpp)
 target_link_libraries(brume_bench PRIVATE brume brume_warnings benchmark::benchmark fmt::fmt)
 target_include_directories(brume_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(brume_bench PRIVATE BRUME_TEST_SCENES="${PROJECT_SOURCE_DIR}/tests/scenes")
+# Parse time of the worst scene text, cost of whole-or-nothing writes (bench/reliability_bench.cpp).
+target_sources(brume_bench PRIVATE reliability_bench.cpp)
+# Detail noise generation (bench/noise_bench.cpp), run with the rest by Google Benchmark.
+target_sources(brume_bench PRIVATE noise_bench.cpp)
+target_compile_definitions(brume_bench PRIVATE
+    BRUME_NOISE_CONFIG="${PROJECT_SOURCE_DIR}/assets/noise/default.json")
+# Fog model bakes from a 512^3 OpenVDB level set (bench/bake_bench.cpp), a binary of its own:
+# it needs no GPU.
+add_executable(brume_bake_bench bake_bench.cpp)
+target_link_libraries(brume_bake_bench PRIVATE brume brume_warnings benchmark::benchmark
+                      OpenVDB::openvdb)
+target_include_directories(brume_bake_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The long soak (bench/soak.cpp, `make soak`): memory over 10,000 frames of every medium.
+add_executable(brume_soak soak.cpp)
+target_link_libraries(brume_soak PRIVATE brume brume_warnings fmt::fmt)
+target_include_directories(brume_soak PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+# Block encoders against stb_dxt, side by side on one core (bench/bc_bench.cpp); stb_dxt is a
+# baseline here only. CPU only: no GPU, no Vulkan device.
+add_executable(brume_bc_bench bc_bench.cpp)
+target_link_libraries(brume_bc_bench PRIVATE brume_assets brume_voxel brume_warnings benchmark::benchmark)
+target_include_directories(brume_bc_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)

@@ -6,6 +6,7 @@
 //
 //   brume_bench [--frames N] [--sizes 480x270,1920x1080] [--quality Q] [--no-reference]
 //               [benchmark flags]
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -423,9 +424,37 @@ int main(int argc, char** argv) {
     std::string sizes = "480x270,1920x1080";
     std::string quality;
     bool reference = true;
+    // --only GROUP runs one group of benchmarks; "cpu" is Google Benchmark's (CPU recording,
+    // parsing, file writes, ...; filter further with --benchmark_filter=REGEX).
+    static const std::vector<std::string> groups = {"frames", "sky",       "atmosphere",
+                                                    "froxel", "reference", "cpu"};
+    std::string only;
     std::vector<char*> rest = {argv[0]};
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+        if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+            std::cout << "brume_bench: GPU time per pass and memory of the default scene, the "
+                         "atmosphere, the froxel volume, the reference renderer, and CPU "
+                         "benchmarks\n"
+                         "  --frames N            frames timed per size (default 5)\n"
+                         "  --sizes WxH[,WxH...]  output sizes (default 480x270,1920x1080)\n"
+                         "  --quality Q           low, medium, high or ultra (default: the "
+                         "scene's)\n"
+                         "  --no-reference        skip the reference renderer's benchmarks\n"
+                         "  --only GROUP          run one group: frames, sky, atmosphere, "
+                         "froxel, reference, cpu\n"
+                         "  --benchmark_...       Google Benchmark's flags for the cpu group "
+                         "(e.g. --benchmark_filter=Parse)\n";
+            return 0;
+        }
+        if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
+            only = argv[++i];
+            if (std::find(groups.begin(), groups.end(), only) == groups.end()) {
+                std::cerr << "error: --only " << only
+                          << ": unknown group; the groups are frames, sky, atmosphere, froxel, "
+                             "reference, cpu\n";
+                return 2;
+            }
+        } else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
             frames = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--sizes") && i + 1 < argc)
             sizes = argv[++i];
@@ -436,6 +465,7 @@ int main(int argc, char** argv) {
         else
             rest.push_back(argv[i]);
     }
+    const auto want = [&](const char* group) { return only.empty() || only == group; };
     try {
         auto& ctx = context();
         std::cout << fmt::format("device: {} ({})\n", ctx.info().name, ctx.info().driver);
@@ -451,12 +481,16 @@ int main(int argc, char** argv) {
             if (!found) throw brume::Error("--quality: expected low, medium, high or ultra");
         }
         std::size_t start = 0;
-        while (start < sizes.size()) {
+        while ((want("frames") || want("sky")) && start < sizes.size()) {
             const std::size_t comma = sizes.find(',', start);
             const std::string size = sizes.substr(start, comma - start);
             start = comma == std::string::npos ? sizes.size() : comma + 1;
             std::uint32_t w, h;
             if (!parse_size(size, w, h)) throw brume::Error("--sizes: expected WxH[,WxH...]");
+            if (!want("frames")) {
+                run_sky_benchmarks(w, h, frames);
+                continue;
+            }
             brume::RenderOptions options;
             options.width = w;
             options.height = h;
@@ -474,10 +508,10 @@ int main(int argc, char** argv) {
             std::cout << fmt::format("CPU time to record a frame (median): {:.3f} ms\n",
                                      report.cpu_record_ms);
             std::cout << brume::format_memory_table(report.memory);
-            run_sky_benchmarks(w, h, frames);
+            if (want("sky")) run_sky_benchmarks(w, h, frames);
         }
-        run_atmosphere_benchmarks();
-        {
+        if (want("atmosphere")) run_atmosphere_benchmarks();
+        if (want("froxel")) {
             std::vector<std::pair<std::uint32_t, std::uint32_t>> froxel_sizes;
             std::size_t at = 0;
             while (at < sizes.size()) {
@@ -488,11 +522,12 @@ int main(int argc, char** argv) {
             }
             run_froxel_benchmarks(froxel_sizes, frames, reference);
         }
-        if (reference) run_reference_benchmarks(480, 270);
+        if (reference && want("reference")) run_reference_benchmarks(480, 270);
     } catch (const brume::Error& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 1;
     }
+    if (!want("cpu")) return 0;
     std::cout << "\n== CPU time to record a frame ==\n";
     int rest_argc = static_cast<int>(rest.size());
     benchmark::Initialize(&rest_argc, rest.data());

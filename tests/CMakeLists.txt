@@ -21,7 +21,7 @@ endforeach()
 list(REMOVE_DUPLICATES groups)
 # Groups whose tests never load the Vulkan driver carry the label "cpu": the sanitizer run
 # checks them for leaks, which it cannot do where the driver's JIT is loaded.
-set(cpu_only_groups atmosphere compare core io reference scene)
+set(cpu_only_groups assets atmosphere compare core io reference scene)
 foreach(group ${groups})
     add_executable(test_${group} ${sources_${group}})
     target_link_libraries(test_${group} PRIVATE brume_test_support brume_warnings
@@ -39,6 +39,11 @@ endforeach()
 if(TARGET test_cli)
     add_dependencies(test_cli brume_cli)
     target_compile_definitions(test_cli PRIVATE BRUME_CLI="$<TARGET_FILE:brume_cli>")
+endif()
+# The bake tests write their OpenVDB inputs with OpenVDB itself (vdb_fixtures.cpp).
+if(TARGET test_assets)
+    target_sources(test_assets PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/assets/vdb_fixtures.cpp)
+    target_link_libraries(test_assets PRIVATE OpenVDB::openvdb)
 endif()
 # terrain_test.cpp writes malformed PNG fixtures with libpng directly.
 if(TARGET test_scene)
@@ -62,3 +67,8 @@ file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
 add_test(NAME format.sources_are_formatted
          COMMAND ${CLANG_FORMAT} --dry-run -Werror ${formatted_sources})
 set_tests_properties(format.sources_are_formatted PROPERTIES LABELS cpu)
+# The engine stand-in against the demo host: test_embed runs the example's binary.
+if(TARGET test_embed)
+    add_dependencies(test_embed brume_embed_example)
+    target_compile_definitions(test_embed PRIVATE BRUME_EMBED="$<TARGET_FILE:brume_embed_example>")
+endif()

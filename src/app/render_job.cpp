@@ -13,6 +13,7 @@
 #include "brume/host_scene.h"
 #include "gpu/context_state.h"
 #include "gpu/recorder.h"
+#include "io/atomic_file.h"
 #include "io/gpu_readback.h"
 #include "io/image_io.h"
 
@@ -83,12 +84,19 @@ std::string frame_name(const std::string& base, std::uint32_t frame, std::uint32
                        : fmt::format("{}.{:04}.{}", base, frame, ext);
 }
 
-// Linear view-axis depth in metres from reverse-Z device depth; the sky is +inf.
+// Linear view-axis depth in metres from reverse-Z device depth; 0 where there is no surface
+// (the sky), as in Brume's own depth: a finite value that image tools and `brume compare`
+// read, and one no surface can have (every surface lies beyond the near plane).
 io::ImageR32F linear_depth(const io::ImageR32F& device_depth, float near_m) {
     io::ImageR32F out = device_depth;
-    for (float& d : out.pixels) d = d > 0.0f ? near_m / d : INFINITY;
+    for (float& d : out.pixels) d = d > 0.0f ? near_m / d : 0.0f;
     return out;
 }
+
+// GPU timings of at most this many frames are kept, evenly spread over the run (every
+// stride-th frame, the stride doubling as needed), so a run of any length holds bounded
+// memory; medians over 2048 evenly spread frames differ from all frames' by noise only.
+constexpr std::size_t k_max_timed_frames = 2048;
 
 class FrameLoop {
 public:
@@ -153,18 +161,35 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
     std::vector<std::vector<gpu::PassTime>> frame_times;
     std::vector<double> record_ms;
     const float exposure = io::exposure_scale_from_ev100(scene.camera.exposure_ev100);
-    if (options.write_files) std::filesystem::create_directories(options.out_dir);
+    if (options.write_files) io::prepare_output_dir(options.out_dir);
     const auto dir = std::filesystem::path(options.out_dir);
+    std::uint32_t stride = 1;
 
     for (std::uint32_t f = 0; f < out.frames; ++f) {
+        if (options.cancel != nullptr && options.cancel->load()) {
+            report.cancelled = true;
+            break;
+        }
         timer.reset();
         VkCommandBuffer cmd = loop.begin();
         const auto t0 = std::chrono::steady_clock::now();
         host.record_frame(cmd, f, &timer);
         const auto t1 = std::chrono::steady_clock::now();
-        record_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         loop.submit_and_wait();
-        frame_times.push_back(timer.results());
+        if (f % stride == 0) {
+            record_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+            frame_times.push_back(timer.results());
+            if (frame_times.size() == k_max_timed_frames) {
+                for (std::size_t k = 0; k < k_max_timed_frames / 2; ++k) {
+                    frame_times[k] = std::move(frame_times[2 * k]);
+                    record_ms[k] = record_ms[2 * k];
+                }
+                frame_times.resize(k_max_timed_frames / 2);
+                record_ms.resize(k_max_timed_frames / 2);
+                stride *= 2;
+            }
+        }
+        report.frames_done = f + 1;
 
         if (options.write_files) {
             // The colour is pre-exposed; the files hold radiance (cd/m^2), in float32 EXR:
@@ -192,8 +217,13 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
                     io::write_exr(path, io::read_image_channel(context, host.sun_visibility()),
                                   "Y");
                 } else if (aov == "inscatter") {
-                    io::write_exr(path, io::read_image_rgba(context, host.fog_in_scatter()),
-                                  io::ExrChannels::rgb, io::ExrPixelType::float32);
+                    // The fog layer is pre-exposed like the colour; the file holds cd/m^2.
+                    io::ImageRGBA32F in_scatter =
+                        io::read_image_rgba(context, host.fog_in_scatter());
+                    for (std::size_t i = 0; i < in_scatter.pixels.size(); ++i)
+                        if (i % 4 != 3) in_scatter.pixels[i] /= host.exposure();
+                    io::write_exr(path, in_scatter, io::ExrChannels::rgb,
+                                  io::ExrPixelType::float32);
                 } else if (aov == "transmittance") {
                     io::write_exr(path, io::read_image_rgba(context, host.fog_transmittance()),
                                   io::ExrChannels::rgb, io::ExrPixelType::float32);
@@ -216,17 +246,17 @@ RenderReport render_scene(gpu::Context& context, const Scene& input, const Rende
     if (options.progress && out.frames > 1) std::fprintf(stderr, "\n");
     report.passes = gpu::summarize(frame_times);
     std::sort(record_ms.begin(), record_ms.end());
-    report.cpu_record_ms = record_ms[record_ms.size() / 2];
+    report.cpu_record_ms = record_ms.empty() ? 0.0 : record_ms[record_ms.size() / 2];
     report.memory = context.memory_report();
     if (options.write_files) {
         const auto timing = (dir / "timing.json").string();
-        std::ofstream(timing) << gpu::format_timing_json(report.passes, context.info().name)
-                              << "\n";
+        io::write_text_file(timing,
+                            gpu::format_timing_json(report.passes, context.info().name) + "\n");
         report.files.push_back(timing);
         const auto table = (dir / "timing.txt").string();
-        std::ofstream(table) << "device: " << context.info().name << "\n"
-                             << gpu::format_timing_table(report.passes) << "\n"
-                             << format_memory_table(report.memory);
+        io::write_text_file(table, "device: " + context.info().name + "\n" +
+                                       gpu::format_timing_table(report.passes) + "\n" +
+                                       format_memory_table(report.memory));
         report.files.push_back(table);
     }
     return report;

@@ -3,6 +3,7 @@
 // The CLI, the benchmarks and the tests all go through here.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -24,6 +25,9 @@ struct RenderOptions {
     std::vector<std::string> aovs;
     bool write_files = true;
     bool progress = true;  // a progress line on stderr for sequences
+    // Set (by a SIGINT handler, say) to stop after the frame in flight: its files are
+    // written, then timing.json and timing.txt for the frames done.
+    const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RenderReport {
@@ -32,6 +36,8 @@ struct RenderReport {
     double cpu_record_ms = 0.0;  // median CPU time to record one frame
     std::size_t nonfinite_pixels = 0;
     std::vector<std::string> files;
+    std::uint32_t frames_done = 0;
+    bool cancelled = false;
     // Parts of the scene the real-time path does not render yet, each naming the key.
     std::vector<std::string> warnings;
 };

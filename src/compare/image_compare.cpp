@@ -3,16 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <vector>
 
 #include "brume/error.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 
 namespace brume::compare {
@@ -217,14 +215,6 @@ std::string heatmap_gradient_css() {
     return css + ")";
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-    std::ofstream os(path, std::ios::binary | std::ios::trunc);
-    if (!os) throw Error(path + ": cannot open for writing: " + std::strerror(errno));
-    os << text;
-    os.close();
-    if (!os) throw Error(path + ": cannot write: " + std::strerror(errno));
-}
-
 std::string report_html(const CompareResult& r, const std::string& name_a,
                         const std::string& name_b, float heat_max) {
     const std::string a = html_escape(name_a), b = html_escape(name_b);
@@ -419,7 +409,8 @@ void write_compare_report(const std::string& out_dir, const CompareResult& resul
     io::write_png((dir / "a.png").string(), opaque_preview(a, result.exposure_scale_used));
     io::write_png((dir / "b.png").string(), opaque_preview(b, result.exposure_scale_used));
     io::write_png((dir / "heatmap.png").string(), io::heatmap(result.rel_error, heat_max));
-    write_text_file((dir / "index.html").string(), report_html(result, name_a, name_b, heat_max));
+    io::write_text_file((dir / "index.html").string(),
+                        report_html(result, name_a, name_b, heat_max));
 }
 
 bool passes(const CompareResult& result, const CompareThresholds& thresholds, std::string* why) {

@@ -271,6 +271,11 @@ std::uint32_t choose_device(const std::vector<DeviceInfo>& infos, std::string se
 
 void finish_setup(ContextState& s) {
     s.info = describe(s.physical_device, s.info.index);
+    VkPhysicalDeviceVulkan12Properties p12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_PROPERTIES};
+    VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    props.pNext = &p12;
+    vkGetPhysicalDeviceProperties2(s.physical_device, &props);
+    s.uniform_blocks_as_storage = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
     vkGetPhysicalDeviceMemoryProperties(s.physical_device, &s.memory_properties);
     s.cmd_push_descriptor_set = reinterpret_cast<PFN_vkCmdPushDescriptorSetKHR>(
         vkGetDeviceProcAddr(s.device, "vkCmdPushDescriptorSetKHR"));

@@ -26,6 +26,8 @@ struct ContextState {
     DeviceInfo info;
     VkPhysicalDeviceMemoryProperties memory_properties{};
     PFN_vkCmdPushDescriptorSetKHR cmd_push_descriptor_set = nullptr;
+    // lavapipe: uniform blocks are declared as read-only storage buffers (pipeline.cpp says why).
+    bool uniform_blocks_as_storage = false;
 
     VkCommandPool immediate_pool = VK_NULL_HANDLE;
     VkFence immediate_fence = VK_NULL_HANDLE;

@@ -1,8 +1,10 @@
 #include "gpu/pipeline.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <map>
 #include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -317,6 +319,41 @@ ShaderReflection reflect_spirv(std::span<const std::uint32_t> words, const std::
 }
 
 namespace {
+// lavapipe (Mesa 22.3) compiles a new variant of a shader whose branches or loop bounds depend
+// only on uniform-block values, with those values inlined, every time its pipeline is bound,
+// and keeps every variant until the device is destroyed: 1-4 MB more per frame and, without
+// Mesa's disk cache, 50-300 ms of LLVM per froxel pass and frame. It never inlines storage
+// buffer loads, so there each uniform block is declared as a read-only storage buffer: the
+// members keep their explicit (std140) offsets, so the data and the results are the same.
+std::vector<std::uint32_t> uniform_blocks_as_storage(std::span<const std::uint32_t> words) {
+    constexpr std::uint32_t OpTypeForwardPointer = 39;
+    std::vector<std::uint32_t> out(words.begin(), words.end());
+    std::vector<std::uint32_t> converted;
+    std::size_t annotations_end = 0;
+    for (std::size_t i = 5; i < out.size();) {
+        const std::uint32_t count = out[i] >> 16, op = out[i] & 0xffffu;
+        if (count == 0 || i + count > out.size()) return {words.begin(), words.end()};
+        if (op == OpDecorate && count >= 3 && out[i + 2] == BufferBlock)
+            return {words.begin(), words.end()};  // an old-style storage block: leave as is
+        if (op == OpDecorate || op == OpMemberDecorate) annotations_end = i + count;
+        if ((op == OpTypePointer || op == OpTypeForwardPointer) && count >= 3 &&
+            out[i + 2] == Uniform)
+            out[i + 2] = StorageBuffer;
+        if (op == OpVariable && count >= 4 && out[i + 3] == Uniform) {
+            out[i + 3] = StorageBuffer;
+            converted.push_back(out[i + 2]);
+        }
+        i += count;
+    }
+    if (converted.empty() || annotations_end == 0) return out;
+    std::vector<std::uint32_t> decorations;
+    for (std::uint32_t id : converted)
+        decorations.insert(decorations.end(), {(3u << 16) | OpDecorate, id, NonWritable});
+    out.insert(out.begin() + static_cast<std::ptrdiff_t>(annotations_end), decorations.begin(),
+               decorations.end());
+    return out;
+}
+
 VkDescriptorType descriptor_type(BindingKind kind) {
     switch (kind) {
         case BindingKind::storage_image:
@@ -333,8 +370,12 @@ VkDescriptorType descriptor_type(BindingKind kind) {
 }  // namespace
 
 Pipeline::Pipeline(ContextState& state, const std::string& name) : state_(state), name_(name) {
-    const auto words = find_shader(name);
-    if (words.empty()) throw Error(fmt::format("no embedded shader named '{}'", name));
+    const auto embedded = find_shader(name);
+    if (embedded.empty()) throw Error(fmt::format("no embedded shader named '{}'", name));
+    const std::vector<std::uint32_t> words =
+        state_.uniform_blocks_as_storage
+            ? uniform_blocks_as_storage(embedded)
+            : std::vector<std::uint32_t>(embedded.begin(), embedded.end());
     reflection_ = reflect_spirv(words, name);
     if (reflection_.push_constant_bytes > 128)
         throw Error(

@@ -257,6 +257,9 @@ Buffer Buffer::create(Context& context, const std::string& name, std::uint64_t b
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = bytes;
     info.usage = usage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    // Where shaders read uniform blocks as storage buffers (pipeline.cpp), bound as such.
+    if (s.uniform_blocks_as_storage && (usage & VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT))
+        info.usage |= VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     check_vk(vkCreateBuffer(s.device, &info, nullptr, &buf.buffer_),
              fmt::format("vkCreateBuffer '{}'", name).c_str());
     VkMemoryRequirements req;

@@ -27,6 +27,7 @@
 #include <png.h>
 
 #include "brume/error.h"
+#include "io/atomic_file.h"
 
 namespace brume::io {
 
@@ -86,26 +87,6 @@ void check_writable_image(const std::string& path, const Image& image) {
     }
 }
 
-// Removes a partially written output unless disarmed. Only armed once the writer has
-// itself opened (and so truncated) the file, so a failed open never deletes anything.
-class RemoveOnFailure {
-public:
-    explicit RemoveOnFailure(std::string path) : path_(std::move(path)) {}
-    RemoveOnFailure(const RemoveOnFailure&) = delete;
-    RemoveOnFailure& operator=(const RemoveOnFailure&) = delete;
-    ~RemoveOnFailure() {
-        if (!armed_) return;
-        std::error_code ec;
-        fs::remove(path_, ec);  // best effort: the original error is what matters
-    }
-    void arm() { armed_ = true; }
-    void disarm() { armed_ = false; }
-
-private:
-    std::string path_;
-    bool armed_ = false;
-};
-
 // ---- OpenEXR ---------------------------------------------------------------------------
 
 struct ExrChannel {
@@ -137,13 +118,11 @@ void write_exr_channels(const std::string& path, std::uint32_t width, std::uint3
     }
 
     create_parent_directories(path);
-    RemoveOnFailure cleanup(path);
+    // Written under a temporary name and renamed when complete (atomic_file.h).
+    AtomicFile atomic(path);
     try {
-        // Opening the stream ourselves tells "cannot create the file" (nothing to clean
-        // up) apart from a failure halfway through writing it.
-        std::ofstream os(path, std::ios::binary | std::ios::trunc);
+        std::ofstream os(atomic.temp_path(), std::ios::binary | std::ios::trunc);
         if (!os) fail(path, "cannot open EXR for writing: " + errno_message(errno));
-        cleanup.arm();
         {
             Imf::StdOFStream stream(os, path.c_str());
             Imf::Header header(static_cast<int>(width), static_cast<int>(height));
@@ -177,7 +156,7 @@ void write_exr_channels(const std::string& path, std::uint32_t width, std::uint3
     } catch (const std::exception& e) {
         fail(path, std::string("cannot write EXR: ") + e.what());
     }
-    cleanup.disarm();
+    atomic.commit();
 }
 
 // ---- PNG -------------------------------------------------------------------------------
@@ -419,11 +398,10 @@ void write_png(const std::string& path, const ImageRGBA8& image) {
     check_writable_image(path, image);
     create_parent_directories(path);
 
-    // Declared before the FILE so that it runs after the file is closed.
-    RemoveOnFailure cleanup(path);
-    FilePtr file(std::fopen(path.c_str(), "wb"));
+    // Declared before the FILE so that it removes the temporary after the file is closed.
+    AtomicFile atomic(path);
+    FilePtr file(std::fopen(atomic.temp_path().c_str(), "wb"));
     if (!file) fail(path, "cannot open PNG for writing: " + errno_message(errno));
-    cleanup.arm();
 
     PngErrorContext context;
     PngWriteStructs s;
@@ -443,7 +421,7 @@ void write_png(const std::string& path, const ImageRGBA8& image) {
     }
     // fclose flushes: a full disk shows up here, not in fwrite.
     if (std::fclose(file.release()) != 0) fail(path, "cannot write PNG: " + errno_message(errno));
-    cleanup.disarm();
+    atomic.commit();
 }
 
 ImageRGBA8 read_png(const std::string& path) {

@@ -137,7 +137,19 @@ void ReadLog::note(const Section& section, std::string_view key) {
 // ---- Reading values ------------------------------------------------------------------
 
 void Ctx::fail(const std::string& ptr, const std::string& reason) const {
-    throw Error(ptr.empty() ? source + ": " + reason : source + ": " + ptr + ": " + reason);
+    // Each token of the pointer is cut to a readable length: a key of megabytes is named by
+    // its first characters.
+    constexpr std::size_t max_token = 64;
+    std::string where;
+    for (std::size_t at = 0; at < ptr.size();) {
+        std::size_t next = ptr.find('/', at + 1);
+        if (next == std::string::npos) next = ptr.size();
+        const std::string_view token(ptr.data() + at, next - at);
+        where += token.size() > max_token + 1 ? std::string(token.substr(0, max_token + 1)) + "..."
+                                              : std::string(token);
+        at = next;
+    }
+    throw Error(where.empty() ? source + ": " + reason : source + ": " + where + ": " + reason);
 }
 
 double read_number(const Ctx& ctx, const json& v, const std::string& ptr, const Range& r) {
@@ -189,6 +201,12 @@ bool read_bool(const Ctx& ctx, const json& v, const std::string& ptr) {
 const std::string& read_string(const Ctx& ctx, const json& v, const std::string& ptr) {
     if (!v.is_string()) ctx.fail(ptr, "must be a string (got " + describe(v) + ")");
     return v.get_ref<const std::string&>();
+}
+
+void check_path_length(const Ctx& ctx, const std::string& path, const std::string& ptr) {
+    if (path.size() > k_max_path_bytes)
+        ctx.fail(ptr, "is a path of " + std::to_string(path.size()) + " bytes; at most " +
+                          std::to_string(k_max_path_bytes) + " are allowed (" + quote(path) + ")");
 }
 
 glm::vec3 read_vec3(const Ctx& ctx, const json& v, const std::string& ptr, const Range& r) {
@@ -358,69 +376,14 @@ bool FileReport::given(const KeyPath& path) const {
 
 namespace {
 
-// Follows the parser's position as a JSON pointer, so that errors the DOM cannot show
-// (duplicate keys: the DOM keeps only the last; a number that overflows a double: the
-// parser throws without a position) still name the key.
-class PathTracker {
-public:
-    PathTracker(const Ctx& ctx, int max_depth) : ctx_(ctx), max_depth_(max_depth) {}
+// A message quotes at most this much of a key or of the parser's last token: a 10 MB key
+// echoed whole would bury the reason.
+constexpr std::size_t k_max_echoed_chars = 64;
 
-    bool on_event(json::parse_event_t event, const json& parsed) {
-        switch (event) {
-            case json::parse_event_t::object_start:
-            case json::parse_event_t::array_start:
-                if (frames_.size() >= static_cast<std::size_t>(max_depth_)) {
-                    ctx_.fail(pointer(), "objects and arrays nest deeper than " +
-                                             std::to_string(max_depth_) + " levels");
-                }
-                frames_.push_back({event == json::parse_event_t::array_start, 0, {}, {}});
-                break;
-            case json::parse_event_t::key: {
-                Frame& f = frames_.back();
-                f.key = parsed.get<std::string>();
-                if (!f.keys.insert(f.key).second) {
-                    ctx_.fail(pointer(), "duplicate key " + quote(f.key) +
-                                             " (JSON parsers disagree on which one wins)");
-                }
-                break;
-            }
-            case json::parse_event_t::value:
-                next_element();
-                break;
-            case json::parse_event_t::object_end:
-            case json::parse_event_t::array_end:
-                frames_.pop_back();
-                next_element();
-                break;
-        }
-        return true;
-    }
-
-    // The pointer of the value being parsed now.
-    std::string pointer() const {
-        std::string out;
-        for (const Frame& f : frames_) {
-            out += "/" + (f.is_array ? std::to_string(f.index) : pointer_token(f.key));
-        }
-        return out;
-    }
-
-private:
-    struct Frame {
-        bool is_array;
-        std::size_t index;  // arrays: the element being parsed
-        std::string key;    // objects: the member being parsed
-        std::set<std::string> keys;
-    };
-
-    void next_element() {
-        if (!frames_.empty() && frames_.back().is_array) ++frames_.back().index;
-    }
-
-    const Ctx& ctx_;
-    int max_depth_;
-    std::vector<Frame> frames_;
-};
+std::string cut(std::string_view s, std::size_t max_chars) {
+    if (s.size() <= max_chars) return std::string(s);
+    return std::string(s.substr(0, max_chars)) + "...";
+}
 
 // "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error ..."
 // -> "line 3, column 5" and "syntax error ...".
@@ -436,26 +399,176 @@ std::pair<std::string, std::string> split_parse_error(const std::string& what) {
     return {"", bracket == std::string::npos ? what : what.substr(bracket + 2)};
 }
 
+// Builds the DOM from nlohmann-json's SAX events. Its callback mode would do the same, but
+// after every element it scans the parent for discarded values, so a long array costs its
+// length squared (a million empty objects in a 3 MB file kept it busy for minutes). Here
+// every event costs O(1) (O(log n) for a key's duplicate check), and every limit is
+// enforced as the text is read: nesting, each array's length, the number of values.
+class DomBuilder {
+public:
+    DomBuilder(const Ctx& ctx, const JsonLimits& limits) : ctx_(ctx), limits_(limits) {}
+
+    json take() { return std::move(root_); }
+
+    bool null() { return add(json(nullptr)); }
+    bool boolean(bool v) { return add(json(v)); }
+    bool number_integer(json::number_integer_t v) { return add(json(v)); }
+    bool number_unsigned(json::number_unsigned_t v) { return add(json(v)); }
+    bool number_float(json::number_float_t v, const json::string_t&) { return add(json(v)); }
+    bool string(json::string_t& v) { return add(json(std::move(v))); }
+    bool binary(json::binary_t&) {
+        ctx_.fail(pointer(), "invalid JSON: binary values are not JSON");
+    }
+    bool start_object(std::size_t) { return open(json::object()); }
+    bool start_array(std::size_t) { return open(json::array()); }
+    bool key(json::string_t& k) {
+        Frame& f = frames_.back();
+        if (f.value->contains(k)) {
+            f.key = std::move(k);
+            ctx_.fail(pointer(), "duplicate key " + quote(f.key) +
+                                     " (JSON parsers disagree on which one wins)");
+        }
+        f.key = std::move(k);
+        return true;
+    }
+    bool end_object() { return close(); }
+    bool end_array() { return close(); }
+    bool parse_error(std::size_t, const std::string&, const json::exception& e) {
+        // nlohmann-json reports a number beyond a double (1e400) as out_of_range 406.
+        if (e.id == 406) {
+            const std::string what = e.what();
+            const std::size_t q = what.find('\'');
+            const std::string literal =
+                q == std::string::npos ? "" : " " + cut(what.substr(q), k_max_echoed_chars);
+            ctx_.fail(pointer(), "number" + literal + " is out of range; must be a finite number");
+        }
+        const auto [where, reason] = split_parse_error(e.what());
+        ctx_.fail(where, "invalid JSON: " + bounded_reason(reason));
+    }
+
+    // The pointer of the value being parsed now.
+    std::string pointer() const {
+        std::string out;
+        for (const Frame& f : frames_)
+            out += "/" + (f.is_array ? std::to_string(f.value->size()) : pointer_token(f.key));
+        return out;
+    }
+
+private:
+    struct Frame {
+        json* value;
+        bool is_array;
+        std::string key;  // objects: the member being parsed
+        const ArrayLimit* limit = nullptr;
+    };
+
+    // "... last read: '<token>'": the token can be the whole rest of the file (an
+    // unterminated string).
+    static std::string bounded_reason(const std::string& reason) {
+        const std::size_t at = reason.find("last read: '");
+        if (at == std::string::npos) return cut(reason, 4 * k_max_echoed_chars);
+        const std::size_t token = at + 12;
+        const std::size_t end = reason.rfind('\'');
+        const std::string_view t(reason.data() + token,
+                                 end > token ? end - token : reason.size() - token);
+        return reason.substr(0, token) + cut(t, k_max_echoed_chars) + "'";
+    }
+
+    void count_value() {
+        if (++values_ > limits_.max_values)
+            ctx_.fail(pointer(), "the file holds more than " + std::to_string(limits_.max_values) +
+                                     " JSON values; no scene needs as many (" +
+                                     std::string(limits_.max_values_name) + ")");
+        if (frames_.empty() || !frames_.back().is_array) return;
+        const Frame& f = frames_.back();
+        const std::size_t n = f.value->size();
+        if (f.limit != nullptr && n >= f.limit->max_count)
+            ctx_.fail(pointer_of_array(), "has more than " + std::to_string(f.limit->max_count) +
+                                              " " + std::string(f.limit->what) + "; at most " +
+                                              std::to_string(f.limit->max_count) +
+                                              " are allowed (" + std::string(f.limit->limit_name) +
+                                              ")");
+        if (n >= limits_.max_array_elements)
+            ctx_.fail(pointer_of_array(), "has more than " +
+                                              std::to_string(limits_.max_array_elements) +
+                                              " elements; no array of a scene file is longer (" +
+                                              std::string(limits_.max_array_elements_name) + ")");
+    }
+
+    std::string pointer_of_array() const {
+        std::string out;
+        for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
+            const Frame& f = frames_[i];
+            out += "/" + (f.is_array ? std::to_string(f.value->size()) : pointer_token(f.key));
+        }
+        return out;
+    }
+
+    json* insert(json&& v) {
+        if (frames_.empty()) {
+            root_ = std::move(v);
+            return &root_;
+        }
+        Frame& f = frames_.back();
+        if (f.is_array) {
+            f.value->push_back(std::move(v));
+            return &f.value->back();
+        }
+        return &((*f.value)[f.key] = std::move(v));
+    }
+
+    bool add(json&& v) {
+        count_value();
+        insert(std::move(v));
+        return true;
+    }
+
+    bool open(json&& v) {
+        count_value();
+        if (frames_.size() >= static_cast<std::size_t>(limits_.max_depth))
+            ctx_.fail(pointer(), "objects and arrays nest deeper than " +
+                                     std::to_string(limits_.max_depth) + " levels");
+        const bool is_array = v.is_array();
+        // The limited arrays lie near the top (at most 3 tokens down): only there is the
+        // pointer built and compared, so opening a value costs O(1) at any depth.
+        const bool near_top = is_array && frames_.size() <= 3;
+        const std::string ptr = near_top ? pointer() : std::string();
+        json* at = insert(std::move(v));
+        Frame f{at, is_array, {}, nullptr};
+        if (near_top)
+            for (const ArrayLimit& l : limits_.arrays)
+                if (l.pointer == ptr) f.limit = &l;
+        frames_.push_back(std::move(f));
+        return true;
+    }
+
+    bool close() {
+        frames_.pop_back();
+        return true;
+    }
+
+    const Ctx& ctx_;
+    const JsonLimits& limits_;
+    json root_;
+    std::vector<Frame> frames_;
+    std::size_t values_ = 0;
+};
+
 }  // namespace
 
-json parse_json(const Ctx& ctx, const std::string& text, int max_depth) {
-    PathTracker tracker(ctx, max_depth);
-    try {
-        return json::parse(text, [&tracker](int, json::parse_event_t event, json& parsed) {
-            return tracker.on_event(event, parsed);
-        });
-    } catch (const json::parse_error& e) {
-        const auto [where, reason] = split_parse_error(e.what());
-        ctx.fail(where, "invalid JSON: " + reason);
-    } catch (const json::out_of_range& e) {
-        // nlohmann-json refuses numbers beyond a double (1e400) here, without a position.
-        const std::string what = e.what();
-        const std::size_t quote_at = what.find('\'');
-        const std::string literal =
-            quote_at == std::string::npos ? "" : " " + what.substr(quote_at);
-        ctx.fail(tracker.pointer(),
-                 "number" + literal + " is out of range; must be a finite number");
+json parse_json(const Ctx& ctx, const std::string& text, const JsonLimits& limits) {
+    // nlohmann-json takes a NUL byte for the end of the text and ignores what follows it.
+    if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+        const std::size_t line = 1 + std::count(text.begin(), text.begin() + nul, '\n');
+        const std::size_t line_start = text.rfind('\n', nul);
+        const std::size_t column = nul - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
+        ctx.fail("line " + std::to_string(line) + ", column " + std::to_string(column),
+                 "invalid JSON: a NUL byte (byte offset " + std::to_string(nul) +
+                     "); JSON text never contains one");
     }
+    DomBuilder builder(ctx, limits);
+    json::sax_parse(text, &builder, json::input_format_t::json, true);
+    return builder.take();
 }
 
 }  // namespace brume::scene::reader

@@ -75,6 +75,10 @@ std::uint64_t read_integer(const Ctx& ctx, const json& v, const std::string& ptr
 float read_float(const Ctx& ctx, const json& v, const std::string& ptr, const Range& r);
 bool read_bool(const Ctx& ctx, const json& v, const std::string& ptr);
 const std::string& read_string(const Ctx& ctx, const json& v, const std::string& ptr);
+// A file path from the scene: at most k_max_path_bytes (Linux's PATH_MAX), so that messages
+// that name the file stay readable.
+inline constexpr std::size_t k_max_path_bytes = 4096;
+void check_path_length(const Ctx& ctx, const std::string& path, const std::string& ptr);
 glm::vec3 read_vec3(const Ctx& ctx, const json& v, const std::string& ptr, const Range& r);
 // An RGB coefficient written as [r, g, b] or as one number for all three channels.
 glm::vec3 read_rgb_or_scalar(const Ctx& ctx, const json& v, const std::string& ptr, const Range& r);
@@ -186,8 +190,26 @@ private:
     const Obj& o_;
 };
 
-// Parses JSON text, refusing duplicate keys, numbers beyond a double and nesting deeper than
-// `max_depth`, each with the pointer of the value.
-json parse_json(const Ctx& ctx, const std::string& text, int max_depth);
+// An array whose length is limited while the text is parsed, before the DOM holds it.
+struct ArrayLimit {
+    std::string_view pointer;  // e.g. "/lights"
+    std::size_t max_count;
+    std::string_view what;        // "lights"
+    std::string_view limit_name;  // "SceneLimits::max_point_lights"
+};
+
+struct JsonLimits {
+    int max_depth = 64;
+    std::size_t max_array_elements = 65536;  // any array
+    std::string_view max_array_elements_name;
+    std::size_t max_values = std::size_t{1} << 20;  // values in the whole text
+    std::string_view max_values_name;
+    std::span<const ArrayLimit> arrays;
+};
+
+// Parses JSON text in time linear in its length, refusing NUL bytes, trailing text,
+// duplicate keys, numbers beyond a double and whatever exceeds `limits`, each with the
+// pointer of the value (or the line and column).
+json parse_json(const Ctx& ctx, const std::string& text, const JsonLimits& limits);
 
 }  // namespace brume::scene::reader

@@ -97,7 +97,23 @@ Scene parse_scene(const std::string& json_text, const std::string& source_name,
                          std::to_string(k_max_scene_file_bytes) +
                          " are allowed (k_max_scene_file_bytes)");
     }
-    const json root = reader::parse_json(ctx, json_text, k_max_json_depth);
+    // The arrays the format bounds, refused as soon as they pass their limit.
+    static const reader::ArrayLimit arrays[] = {
+        {"/lights", SceneLimits::max_point_lights, "lights", "SceneLimits::max_point_lights"},
+        {"/camera/path", k_max_camera_keys, "camera keys", "k_max_camera_keys"},
+        {"/geometry/primitives", SceneLimits::max_primitives, "primitives",
+         "SceneLimits::max_primitives"},
+        {"/media/volumes", SceneLimits::max_medium_volumes, "medium volumes",
+         "SceneLimits::max_medium_volumes"},
+    };
+    reader::JsonLimits limits;
+    limits.max_depth = k_max_json_depth;
+    limits.max_array_elements = k_max_json_array_elements;
+    limits.max_array_elements_name = "k_max_json_array_elements";
+    limits.max_values = k_max_json_values;
+    limits.max_values_name = "k_max_json_values";
+    limits.arrays = arrays;
+    const json root = reader::parse_json(ctx, json_text, limits);
     try {
         return parse_document(ctx, root, base_dir);
     } catch (const json::exception& e) {

@@ -24,6 +24,13 @@ namespace brume::scene {
 inline constexpr std::size_t k_max_scene_file_bytes = 16u << 20;
 // Objects and arrays nested deeper than this are refused (the format itself needs 5).
 inline constexpr int k_max_json_depth = 64;
+// No array may be longer than the longest the format has (a camera path's keys), and the
+// whole text may hold at most k_max_json_values values: a camera path of k_max_camera_keys
+// keys is 11 values a key (720,896), every other section at its limits ~150,000 more.
+// Both are enforced while parsing, so the worst text under k_max_scene_file_bytes costs
+// time linear in its size and a bounded DOM (measured in scene_file_test.cpp).
+inline constexpr std::size_t k_max_json_array_elements = k_max_camera_keys;
+inline constexpr std::size_t k_max_json_values = std::size_t{1} << 20;
 
 // Reads and parses a scene file. Relative paths inside it (the terrain heightmap) resolve
 // against the file's folder. Errors name `path` as given.

@@ -1430,8 +1430,8 @@ TEST(SceneFile, TooManyLightsIsRefusedBeforeReadingThem) {
     }
     json += R"({"type": "bogus"}]})";
     EXPECT_THAT(parse_error(json),
-                AllOf(StartsWith("scene.json: /lights: has 1025 lights"), HasSubstr("at most 1024"),
-                      HasSubstr("SceneLimits::max_point_lights")));
+                AllOf(StartsWith("scene.json: /lights: has more than 1024 lights"),
+                      HasSubstr("at most 1024"), HasSubstr("SceneLimits::max_point_lights")));
 }
 
 TEST(SceneFile, TooManyPrimitivesIsRefused) {
@@ -1439,8 +1439,9 @@ TEST(SceneFile, TooManyPrimitivesIsRefused) {
     std::string json = R"({"brume_scene": 1, "geometry": {"primitives": [0)";
     for (std::uint32_t i = 0; i < SceneLimits::max_primitives; ++i) json += ",0";
     json += "]}}";
-    EXPECT_THAT(parse_error(json), AllOf(HasSubstr("/geometry/primitives: has 1025 primitives"),
-                                         HasSubstr("SceneLimits::max_primitives")));
+    EXPECT_THAT(parse_error(json),
+                AllOf(HasSubstr("/geometry/primitives: has more than 1024 primitives"),
+                      HasSubstr("SceneLimits::max_primitives")));
 }
 
 TEST(SceneFile, TooManyMediumVolumesIsRefusedBeforeReadingThem) {
@@ -1449,7 +1450,7 @@ TEST(SceneFile, TooManyMediumVolumesIsRefusedBeforeReadingThem) {
     for (std::uint32_t i = 0; i < SceneLimits::max_medium_volumes; ++i) json += ",0";
     json += "]}}";
     EXPECT_THAT(parse_error(json),
-                AllOf(StartsWith("scene.json: /media/volumes: has 4097 medium volumes"),
+                AllOf(StartsWith("scene.json: /media/volumes: has more than 4096 medium volumes"),
                       HasSubstr("at most 4096"), HasSubstr("SceneLimits::max_medium_volumes")));
 }
 

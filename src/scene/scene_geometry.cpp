@@ -25,6 +25,7 @@ void parse_terrain(const Obj& any, TerrainDesc& t, const std::string& base_dir) 
         const std::string ptr = o.child("heightmap");
         t.heightmap = reader::read_string(ctx, o.require("heightmap"), ptr);
         if (t.heightmap.empty()) ctx.fail(ptr, "must be a non-empty path to a 16-bit PNG");
+        reader::check_path_length(ctx, t.heightmap, ptr);
         // Checked here so that the error names the key; the PNG itself is read (and its
         // format and size checked) by build_heightfield().
         const std::string resolved = resolve_scene_path(base_dir, t.heightmap);

@@ -47,6 +47,7 @@ void parse_density_texture(const Obj& d, DensityTextureUse& t, const std::string
     const std::string file_ptr = d.child("file");
     t.file = reader::read_string(ctx, d.require("file", "a greyscale PNG"), file_ptr);
     if (t.file.empty()) ctx.fail(file_ptr, "must be a non-empty path to a greyscale PNG");
+    reader::check_path_length(ctx, t.file, file_ptr);
     if (!d.has("slices")) {
         ctx.fail(
             d.child("slices"),

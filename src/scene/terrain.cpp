@@ -13,6 +13,7 @@
 #include <png.h>
 
 #include "brume/error.h"
+#include "io/atomic_file.h"
 
 namespace brume::scene {
 namespace {
@@ -447,6 +448,9 @@ void write_heightmap_png(const std::string& path, const Heightfield& hf) {
         std::filesystem::create_directories(parent, ec);
         if (ec) bad("cannot create folder " + parent.string() + ": " + ec.message());
     }
+    // Written under a temporary name and renamed when complete (io/atomic_file.h); declared
+    // first so that a failure removes the temporary after the file is closed.
+    io::AtomicFile atomic(path);
     PngState s;
     struct Cleanup {
         PngState& s;
@@ -455,7 +459,7 @@ void write_heightmap_png(const std::string& path, const Heightfield& hf) {
             if (s.file != nullptr) std::fclose(s.file);
         }
     } cleanup{s};
-    s.file = std::fopen(path.c_str(), "wb");
+    s.file = std::fopen(atomic.temp_path().c_str(), "wb");
     if (s.file == nullptr) bad(std::string("cannot create heightmap: ") + std::strerror(errno));
     s.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &s, on_png_error, on_png_warning);
     if (s.png == nullptr) bad("cannot initialise libpng");
@@ -467,6 +471,7 @@ void write_heightmap_png(const std::string& path, const Heightfield& hf) {
     std::FILE* file = s.file;
     s.file = nullptr;
     if (std::fclose(file) != 0) bad(std::string("cannot write heightmap: ") + std::strerror(errno));
+    atomic.commit();
 }
 
 }  // namespace brume::scene

@@ -9,35 +9,21 @@
 
 #include <gtest/gtest.h>
 
+#include "cli/cli_run.h"
 #include "io/image_io.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int exit_code = -1;
-    std::string output;  // stdout and stderr together
-};
+using brume::test::CliRun;
 
 CliRun run(const std::string& args, const std::string& env = "") {
-    const std::string cmd = env + " " + BRUME_CLI + " " + args + " 2>&1";
-    CliRun r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf;
-    while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-    const int status = pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return r;
+    return brume::test::run_cli(args, env);
 }
 
 fs::path temp_dir(const std::string& name) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("brume-cli-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return brume::test::cli_temp_dir(name);
 }
 
 TEST(Cli, VersionAndHelp) {
@@ -228,7 +214,7 @@ TEST(CliReference, InterruptWritesTheImageSoFar) {
 
 TEST(CliReference, RefusesBadInput) {
     const CliRun spp = run("reference --spp 0");
-    EXPECT_EQ(spp.exit_code, 2) << spp.output;
+    EXPECT_EQ(spp.exit_code, 1) << spp.output;
     const CliRun mode = run("reference --mode triple");
     EXPECT_EQ(mode.exit_code, 2) << mode.output;
     const CliRun missing = run("compare /nonexistent/a.exr /nonexistent/b.exr");

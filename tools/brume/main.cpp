@@ -1,9 +1,9 @@
 // The `brume` command line: render scenes, describe devices. Every failure prints one
 // clear line on stderr and exits non-zero; nothing is silently defaulted.
-// Exit codes: 0 success; 1 bad input (scene, option values, device) or a comparison that
-// fails its thresholds; 2 usage (unknown or malformed options); 3 the image has non-finite
-// pixels; 130 a reference render stopped by Ctrl-C (the image so far is written); 70 an
-// internal error (a bug).
+// Exit codes: 0 success; 1 bad input (scene, option values, output folder, device) or a
+// comparison that fails its thresholds; 2 usage (unknown command or options, malformed
+// option values); 3 the image has non-finite pixels; 4 the Vulkan validation layer reported
+// messages; 130 stopped by Ctrl-C (what was done is written); 70 an internal error (a bug).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,20 +15,27 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <csignal>
 #include <fstream>
 #include <thread>
 #include <unistd.h>
 
 #include "app/atmosphere_dump.h"
+#include "app/bake_job.h"
+#include "app/inspect_job.h"
+#include "app/noise_job.h"
 #include "app/render_job.h"
 #include "brume/error.h"
 #include "brume/gpu.h"
 #include "brume/version.h"
 #include "compare/image_compare.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "reference/reference_renderer.h"
+#include "scene/json_reader.h"
 #include "scene/scene_file.h"
 
 namespace {
@@ -48,6 +55,32 @@ std::vector<std::string> split_list(const std::string& s) {
     while (std::getline(ss, item, ','))
         if (!item.empty()) out.push_back(item);
     return out;
+}
+
+// An integer option read as text, so that a value beyond the type's range is refused with
+// the option's own range rather than as "could not convert".
+std::uint32_t parse_count(const std::string& option, const std::string& text, std::uint64_t lo,
+                          std::uint64_t hi) {
+    std::uint64_t v = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (text.empty() || ptr != end || ec == std::errc::invalid_argument)
+        throw brume::Error(fmt::format("{} {}: must be an integer in {}..{}", option,
+                                       brume::scene::reader::quote(text), lo, hi));
+    if (ec == std::errc::result_out_of_range || v < lo || v > hi)
+        throw brume::Error(
+            fmt::format("{} {}: out of range; must be an integer in {}..{}", option, text, lo, hi));
+    return static_cast<std::uint32_t>(v);
+}
+
+// Every validation message is a failure of the run (exit 4), after the outputs.
+int validation_verdict(brume::gpu::Context& ctx) {
+    const auto messages = ctx.take_validation_messages();
+    for (const auto& message : messages) std::cerr << message << "\n";
+    if (messages.empty()) return 0;
+    std::cerr << fmt::format("error: the Vulkan validation layer reported {} message{}\n",
+                             messages.size(), messages.size() == 1 ? "" : "s");
+    return 4;
 }
 
 std::atomic<bool> g_interrupted{false};
@@ -72,6 +105,8 @@ struct ReferenceArgs {
 int run_reference(const ReferenceArgs& a) {
     const brume::Scene scene = a.scene_path.empty() ? brume::scene::default_scene()
                                                     : brume::scene::load_scene_file(a.scene_path);
+    // Before hours of rendering, not after.
+    brume::io::prepare_output_dir(a.out_dir);
     brume::reference::Options options;
     options.mode =
         a.mode == "multiple" ? brume::reference::Mode::multiple : brume::reference::Mode::single;
@@ -99,7 +134,6 @@ int run_reference(const ReferenceArgs& a) {
     const auto result = brume::reference::render(scene, options);
     std::fprintf(stderr, "\n");
     namespace fs = std::filesystem;
-    fs::create_directories(a.out_dir);
     const fs::path dir(a.out_dir);
     brume::io::write_exr((dir / "reference.exr").string(), result.radiance,
                          brume::io::ExrChannels::rgb, brume::io::ExrPixelType::float32);
@@ -119,7 +153,7 @@ int run_reference(const ReferenceArgs& a) {
                         {"truncated_paths", result.truncated_paths},
                         {"width", result.radiance.width},
                         {"height", result.radiance.height}};
-    std::ofstream(dir / "reference.json") << j.dump(2) << "\n";
+    brume::io::write_text_file((dir / "reference.json").string(), j.dump(2) + "\n");
     std::cout << fmt::format("{} {} spp in {}: {:.0f} samples/s per core ({} cores){}\n", a.mode,
                              result.spp_done, format_duration(result.seconds), per_core, cores,
                              result.cancelled ? " (interrupted: wrote the image so far)" : "");
@@ -163,7 +197,7 @@ int run_info(const std::string& device, bool validation) {
         i.timestamp_period_ns, i.max_image_dimension_2d, i.max_image_dimension_3d,
         i.max_compute_workgroup_invocations, i.max_push_constants_size, i.subgroup_size,
         double(i.device_local_bytes) / double(1ull << 30));
-    return 0;
+    return validation_verdict(*ctx);
 }
 
 }  // namespace
@@ -183,14 +217,26 @@ int main(int argc, char** argv) {
     };
 
     auto* render = app.add_subcommand("render", "render a scene to EXR + PNG with a timing table");
-    std::string scene_path, out_dir = "out", aov_list, quality;
-    std::uint32_t width = 0, height = 0, frames = 0;
+    std::string scene_path, out_dir = "out", aov_list, quality, width, height, frames;
     render->add_option("scene", scene_path,
                        "scene file (JSON); the embedded default scene if omitted");
     render->add_option("--out", out_dir, "output folder")->capture_default_str();
-    render->add_option("--width", width, "image width in pixels (overrides the scene)");
-    render->add_option("--height", height, "image height in pixels (overrides the scene)");
-    render->add_option("--frames", frames, "number of frames (overrides the scene)");
+    render
+        ->add_option("--width", width,
+                     fmt::format("image width in pixels, 1..{} (overrides the scene)",
+                                 brume::SceneLimits::max_width))
+        ->type_name("UINT");
+    render
+        ->add_option("--height", height,
+                     fmt::format("image height in pixels, 1..{} (overrides the scene)",
+                                 brume::SceneLimits::max_height))
+        ->type_name("UINT");
+    render
+        ->add_option("--frames", frames,
+                     fmt::format("number of frames, 1..{} (overrides the scene); Ctrl-C stops "
+                                 "after the frame in flight",
+                                 brume::SceneLimits::max_frames))
+        ->type_name("UINT");
     render->add_option("--quality", quality, "quality preset: low, medium, high, ultra")
         ->check(CLI::IsMember({"low", "medium", "high", "ultra"}));
     render->add_option("--aov", aov_list,
@@ -204,22 +250,32 @@ int main(int argc, char** argv) {
     auto* reference = app.add_subcommand(
         "reference", "render the ground truth on the CPU (single or multiple scattering)");
     ReferenceArgs ref;
+    std::string ref_spp, ref_width, ref_height, ref_frame;
     reference->add_option("scene", ref.scene_path, "scene file; the default scene if omitted");
     reference->add_option("--out", ref.out_dir, "output folder")->capture_default_str();
-    reference->add_option("--spp", ref.spp, "samples per pixel")
-        ->capture_default_str()
-        ->check(CLI::Range(1u, 1u << 20));
+    reference->add_option("--spp", ref_spp, "samples per pixel, 1..1048576 (default 64)")
+        ->type_name("UINT");
     reference
         ->add_option("--mode", ref.mode,
                      "single: the real-time light model, exactly; "
                      "multiple: volumetric path tracing")
         ->capture_default_str()
         ->check(CLI::IsMember({"single", "multiple"}));
-    reference->add_option("--width", ref.width, "image width (default: the scene's)")
-        ->check(CLI::Range(1u, brume::SceneLimits::max_width));
-    reference->add_option("--height", ref.height, "image height (default: the scene's)")
-        ->check(CLI::Range(1u, brume::SceneLimits::max_height));
-    reference->add_option("--frame", ref.frame, "camera path frame")->capture_default_str();
+    reference
+        ->add_option(
+            "--width", ref_width,
+            fmt::format("image width, 1..{} (default: the scene's)", brume::SceneLimits::max_width))
+        ->type_name("UINT");
+    reference
+        ->add_option("--height", ref_height,
+                     fmt::format("image height, 1..{} (default: the scene's)",
+                                 brume::SceneLimits::max_height))
+        ->type_name("UINT");
+    reference
+        ->add_option(
+            "--frame", ref_frame,
+            fmt::format("camera path frame, 0..{} (default 0)", brume::SceneLimits::max_frames - 1))
+        ->type_name("UINT");
     reference->add_option("--seed", ref.seed, "random seed (same seed, same image)")
         ->capture_default_str();
 
@@ -253,6 +309,56 @@ int main(int argc, char** argv) {
                         "EV100 for the tonemapped images (default: B's mean luminance to 0.18)");
     compare->add_option("--noise", noise_path, "B's per-pixel standard error (EXR)");
 
+    auto* bake = app.add_subcommand(
+        "bake", "bake a fog model from an OpenVDB file or a JSON recipe into sparse tiles");
+    brume::BakeOptions bake_options;
+    double bake_voxel_size = 0.0;
+    bake->add_option("input", bake_options.input, "OpenVDB file (.vdb) or recipe (.json)")
+        ->required();
+    bake->add_option("--out", bake_options.out, "the model file to write (.brumefog)")->required();
+    bake->add_option("--voxel-size", bake_voxel_size,
+                     "the model's voxel size in metres (default: the recipe's, else 16)");
+    bake->add_option("--grid", bake_options.grid,
+                     "the OpenVDB grid (default: the first float one)");
+
+    auto* inspect = app.add_subcommand(
+        "inspect", "summarise a baked fog model and write PNG slices of its decoded layers");
+    brume::InspectOptions inspect_options;
+    std::uint32_t inspect_slice = 0;
+    inspect->add_option("model", inspect_options.model, "baked fog model (.brumefog)")->required();
+    inspect->add_option("--out", inspect_options.out_dir, "folder for the PNG slices (default .)");
+    inspect->add_option("--slice", inspect_slice, "lattice z of the slices (default the middle)");
+    inspect->add_option("--source", inspect_options.source,
+                        "the input it was baked from: adds the encoding error beside each slice");
+    inspect->add_option("--grid", inspect_options.grid, "the source's OpenVDB grid");
+
+    auto* noise_cmd = app.add_subcommand(
+        "noise", "generate the tileable detail noise texture (KTX2) from a JSON configuration");
+    brume::NoiseJobOptions noise_options;
+    noise_cmd->add_option("config", noise_options.config_path, "noise configuration (JSON)")
+        ->required();
+    noise_cmd->add_option("--out", noise_options.out_path, "the texture to write (.ktx2)")
+        ->required();
+    noise_cmd->add_option("--slices", noise_options.slices_dir,
+                          "folder for PNG z-slices of each channel");
+
+    // A mistyped command: name the ones there are (every registered one, so a command added
+    // above is offered too).
+    if (argc > 1 && argv[1][0] != '-') {
+        const std::string word = argv[1];
+        std::vector<std::string> names;
+        for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+            names.push_back(sub->get_name());
+        if (std::find(names.begin(), names.end(), word) == names.end()) {
+            const std::vector<std::string_view> views(names.begin(), names.end());
+            std::cerr << fmt::format("error: unknown command {}{}; the commands are: {}\n",
+                                     brume::scene::reader::quote(word),
+                                     brume::scene::reader::did_you_mean(word, views),
+                                     brume::scene::reader::join(views));
+            return 2;
+        }
+    }
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -263,26 +369,71 @@ int main(int argc, char** argv) {
     try {
         ensure_runtime_dir();
         if (info->parsed()) return run_info(device, validation);
-        if (reference->parsed()) return run_reference(ref);
+        if (bake->parsed()) {
+            if (bake->count("--voxel-size")) bake_options.voxel_size = bake_voxel_size;
+            const bool tty = isatty(STDERR_FILENO);
+            bake_options.progress = [tty](const std::string& stage, double fraction) {
+                std::fprintf(stderr, "%s%-12s %5.1f%%%s", tty ? "\r" : "", stage.c_str(),
+                             100.0 * fraction, tty ? "   " : "\n");
+                std::fflush(stderr);
+            };
+            const auto report = brume::run_bake(bake_options);
+            std::fprintf(stderr, "\n");
+            std::cout << fmt::format("source: {}\n", report.source)
+                      << brume::format_fog_model_summary(report.header)
+                      << fmt::format("baked in {:.2f} s; wrote {}\n", report.seconds,
+                                     bake_options.out);
+            return 0;
+        }
+        if (inspect->parsed()) {
+            if (inspect->count("--slice")) inspect_options.slice = inspect_slice;
+            const auto report = brume::run_inspect(inspect_options);
+            std::cout << report.summary;
+            for (const auto& f : report.files) std::cout << "wrote " << f << "\n";
+            return 0;
+        }
+        if (noise_cmd->parsed()) {
+            const bool tty = isatty(STDERR_FILENO);
+            const auto report = brume::run_noise_job(
+                noise_options, [tty](const std::string& stage, double fraction) {
+                    std::fprintf(stderr, "%s%-12s %5.1f%%%s", tty ? "\r" : "", stage.c_str(),
+                                 100.0 * fraction, tty ? "   " : "\n");
+                    std::fflush(stderr);
+                });
+            if (tty) std::fprintf(stderr, "\n");
+            std::cout << brume::format_noise_summary(report);
+            return 0;
+        }
+        if (reference->parsed()) {
+            if (!ref_spp.empty()) ref.spp = parse_count("--spp", ref_spp, 1, 1u << 20);
+            if (!ref_width.empty())
+                ref.width = parse_count("--width", ref_width, 1, brume::SceneLimits::max_width);
+            if (!ref_height.empty())
+                ref.height = parse_count("--height", ref_height, 1, brume::SceneLimits::max_height);
+            if (!ref_frame.empty())
+                ref.frame =
+                    parse_count("--frame", ref_frame, 0, brume::SceneLimits::max_frames - 1);
+            return run_reference(ref);
+        }
         if (atmosphere->parsed()) {
             brume::Scene scene = atmosphere_scene.empty()
                                      ? brume::scene::default_scene()
                                      : brume::scene::load_scene_file(atmosphere_scene);
+            brume::io::prepare_output_dir(dump_dir, "--dump");
             brume::gpu::ContextOptions ctx_options;
             ctx_options.device = device;
             ctx_options.validation = validation;
             auto ctx = brume::gpu::Context::create(ctx_options);
             const auto files = brume::dump_atmosphere_luts(*ctx, scene, dump_dir);
-            for (const auto& message : ctx->take_validation_messages())
-                std::cerr << message << "\n";
             std::cout << fmt::format("wrote {} files to {}\n", files.size(), dump_dir);
-            return 0;
+            return validation_verdict(*ctx);
         }
         if (compare->parsed()) {
             if (compare->count("--min-psnr")) thresholds.min_psnr_db = min_psnr;
             if (compare->count("--max-rel")) thresholds.max_mean_rel = max_rel;
             if (compare->count("--max-fraction")) thresholds.max_fraction_above = max_fraction;
             compare_options.exposure_ev100 = exposure;
+            if (!compare_out.empty()) brume::io::prepare_output_dir(compare_out);
             brume::io::ImageRGBA32F noise;
             if (!noise_path.empty()) {
                 noise = brume::io::read_exr(noise_path);
@@ -294,11 +445,13 @@ int main(int argc, char** argv) {
 
         brume::RenderOptions options;
         options.out_dir = out_dir;
-        // 0 is a value the user typed (CLI11 leaves the variable untouched otherwise), so
-        // pass it on to be refused rather than treated as "not given".
-        if (render->count("--width")) options.width = width;
-        if (render->count("--height")) options.height = height;
-        if (render->count("--frames")) options.frames = frames;
+        // 0 is a value the user typed, refused with the range rather than "not given".
+        if (render->count("--width"))
+            options.width = parse_count("--width", width, 1, brume::SceneLimits::max_width);
+        if (render->count("--height"))
+            options.height = parse_count("--height", height, 1, brume::SceneLimits::max_height);
+        if (render->count("--frames"))
+            options.frames = parse_count("--frames", frames, 1, brume::SceneLimits::max_frames);
         if (!quality.empty()) {
             static const std::map<std::string, brume::Quality> q = {
                 {"low", brume::Quality::low},
@@ -310,27 +463,34 @@ int main(int argc, char** argv) {
         options.aovs = split_list(aov_list);
         const brume::Scene scene = scene_path.empty() ? brume::scene::default_scene()
                                                       : brume::scene::load_scene_file(scene_path);
-        // Validate every option before any Vulkan object exists.
+        // Validate every option, and the output folder, before any Vulkan object exists.
         brume::apply_render_options(scene, options);
+        brume::io::prepare_output_dir(out_dir);
+        options.cancel = &g_interrupted;
 
         brume::gpu::ContextOptions ctx_options;
         ctx_options.device = device;
         ctx_options.validation = validation;
         auto ctx = brume::gpu::Context::create(ctx_options);
+        // Ctrl-C from here on finishes the frame in flight, then writes the timings so far.
+        std::signal(SIGINT, on_sigint);
         const auto report = brume::render_scene(*ctx, scene, options);
         for (const auto& warning : report.warnings) std::cerr << "warning: " << warning << "\n";
         std::cout << fmt::format("device: {}\n", ctx->info().name);
         std::cout << brume::gpu::format_timing_table(report.passes);
         std::cout << fmt::format("CPU record time per frame: {:.3f} ms\n\n", report.cpu_record_ms);
         std::cout << brume::format_memory_table(report.memory);
-        for (const auto& message : ctx->take_validation_messages()) std::cerr << message << "\n";
         std::cout << fmt::format("\nwrote {} files to {}\n", report.files.size(), out_dir);
+        if (report.cancelled)
+            std::cout << fmt::format("interrupted: {} of {} frames rendered\n", report.frames_done,
+                                     options.frames.value_or(scene.output.frames));
+        if (const int v = validation_verdict(*ctx)) return v;
         if (report.nonfinite_pixels > 0) {
             std::cerr << fmt::format("error: {} pixels are NaN or infinite (shown magenta)\n",
                                      report.nonfinite_pixels);
             return 3;
         }
-        return 0;
+        return report.cancelled ? 130 : 0;
     } catch (const brume::Error& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 1;
