@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -20,7 +21,26 @@
 #include "gpu/context_state.h"
 #include "scene/scene_file.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer runtime's own count of live heap bytes (GCC ships no header for it).
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
+#define BRUME_SOAK_SANITIZED 1
+#else
+#define BRUME_SOAK_SANITIZED 0
+#endif
+
 namespace brume::soak {
+
+// Under AddressSanitizer the resident size says little about the program: freed memory
+// waits in the sanitizer's quarantine and its allocator keeps the pages it hands out. What
+// the program holds is the live heap, which the sanitizer counts (0 without it).
+inline std::uint64_t live_heap_bytes() {
+#if BRUME_SOAK_SANITIZED
+    return __sanitizer_get_current_allocated_bytes();
+#else
+    return 0;
+#endif
+}
 
 // Resident set size of this process (bytes), from /proc/self/statm.
 inline std::uint64_t resident_bytes() {
@@ -85,7 +105,7 @@ inline Scene soak_scene() {
 
 struct Sample {
     std::uint32_t frame;
-    std::uint64_t resident_bytes, brume_bytes;
+    std::uint64_t resident_bytes, brume_bytes, live_heap_bytes;
 };
 
 struct SoakOptions {
@@ -145,7 +165,7 @@ inline std::vector<Sample> run_soak(gpu::Context& ctx, const SoakOptions& o) {
         gpu::check_vk(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
         vkResetFences(device, 1, &fence);
         if (f % o.sample_every == 0 || f + 1 == o.frames)
-            samples.push_back({f, resident_bytes(), brume_bytes(ctx)});
+            samples.push_back({f, resident_bytes(), brume_bytes(ctx), live_heap_bytes()});
     }
     vkDestroyFence(device, fence, nullptr);
     vkDestroyCommandPool(device, pool, nullptr);

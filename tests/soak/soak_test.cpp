@@ -33,13 +33,20 @@ TEST_F(Soak, ThousandFramesOfEveryMediumKeepMemoryFlat) {
     const soak::Sample& last = samples.back();
     ASSERT_EQ(last.frame, options.frames - 1);
     for (const auto& s : samples)
-        std::printf("frame %5u  resident %8.2f MiB  brume %8.1f KiB\n", s.frame,
-                    double(s.resident_bytes) / (1 << 20), double(s.brume_bytes) / 1024.0);
+        std::printf("frame %5u  resident %8.2f MiB  live heap %8.2f MiB  brume %8.1f KiB\n",
+                    s.frame, double(s.resident_bytes) / (1 << 20),
+                    double(s.live_heap_bytes) / (1 << 20), double(s.brume_bytes) / 1024.0);
     EXPECT_EQ(last.brume_bytes, at_100->brume_bytes);
-    ASSERT_GT(at_100->resident_bytes, 0u);
-    const double growth = double(last.resident_bytes) - double(at_100->resident_bytes);
-    std::printf("resident growth from frame 100 to %u: %.1f KiB (%.2f KiB a frame)\n", last.frame,
-                growth / 1024.0, growth / 1024.0 / double(last.frame - 100));
+    // The process's memory: its resident size, or under AddressSanitizer (whose quarantine
+    // and allocator hold freed pages) its live heap, with the same 4 MiB bound.
+    const bool sanitized = BRUME_SOAK_SANITIZED != 0;
+    const double before = double(sanitized ? at_100->live_heap_bytes : at_100->resident_bytes);
+    const double after = double(sanitized ? last.live_heap_bytes : last.resident_bytes);
+    ASSERT_GT(before, 0.0);
+    const double growth = after - before;
+    std::printf("%s growth from frame 100 to %u: %.1f KiB (%.2f KiB a frame)\n",
+                sanitized ? "live heap" : "resident", last.frame, growth / 1024.0,
+                growth / 1024.0 / double(last.frame - 100));
     EXPECT_LE(growth, 4.0 * (1 << 20));
 }
 
