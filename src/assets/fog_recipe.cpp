@@ -12,27 +12,13 @@
 #include <tbb/parallel_for.h>
 
 #include "brume/error.h"
+#include "core/nearest_name.h"
 
 namespace brume::assets {
 
 namespace {
 
 using json = nlohmann::json;
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t prev = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t cur = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] != b[j - 1])});
-            prev = cur;
-        }
-    }
-    return row[b.size()];
-}
 
 std::string describe(const json& v) {
     if (v.is_string()) return "a string";
@@ -53,26 +39,25 @@ public:
         if (!j_.is_object()) fail(ptr_, "must be an object (got " + describe(j_) + ")");
         for (const auto& [key, value] : j_.items()) {
             if (std::find(keys_.begin(), keys_.end(), key) != keys_.end()) continue;
-            std::string_view best;
-            std::size_t best_d = 3;
-            for (std::string_view k : keys_) {
-                const std::size_t d = edit_distance(key, k);
-                if (d < best_d) best_d = d, best = k;
-            }
+            const auto nearest = core::nearest_name(key, keys_);
             std::string expected;
             for (std::string_view k : keys_)
                 expected += (expected.empty() ? "" : ", ") + std::string(k);
+            const std::string shown = key.size() > 64 ? key.substr(0, 64) + "..." : key;
             fail(child(key),
-                 best_d <= 2
-                     ? fmt::format("unknown key \"{}\" (did you mean \"{}\"?)", key, best)
-                     : fmt::format("unknown key \"{}\"; expected one of: {}", key, expected));
+                 nearest ? fmt::format("unknown key \"{}\" (did you mean \"{}\"?)", shown, *nearest)
+                         : fmt::format("unknown key \"{}\"; expected one of: {}", shown, expected));
         }
     }
 
     [[noreturn]] void fail(const std::string& ptr, const std::string& reason) const {
         throw Error(fmt::format("{}: {}: {}", source_, ptr.empty() ? "/" : ptr, reason));
     }
-    std::string child(std::string_view key) const { return ptr_ + "/" + std::string(key); }
+    // A key of megabytes is named in messages by its first characters.
+    std::string child(std::string_view key) const {
+        return ptr_ + "/" +
+               (key.size() > 64 ? std::string(key.substr(0, 64)) + "..." : std::string(key));
+    }
     bool has(std::string_view key) const { return j_.contains(key); }
     const json& at(std::string_view key) const {
         if (!j_.contains(key)) fail(child(key), "is required");

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brume/error.h"
+#include "core/nearest_name.h"
 
 namespace brume::assets {
 namespace {
@@ -57,21 +58,6 @@ std::string describe(const json& v) {
     }
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-            diag = up;
-        }
-    }
-    return row[b.size()];
-}
-
 std::string join(const std::vector<std::string_view>& items) {
     std::string out;
     for (std::string_view item : items) out += (out.empty() ? "" : ", ") + std::string(item);
@@ -81,20 +67,10 @@ std::string join(const std::vector<std::string_view>& items) {
 // "unknown key "octave" (did you mean "octaves"?)" or "...; expected one of: a, b".
 std::string unknown(std::string_view what, std::string_view word,
                     const std::vector<std::string_view>& options) {
-    std::size_t best = 3;
-    std::string_view best_option;
-    if (word.size() <= 64) {
-        for (std::string_view option : options) {
-            const std::size_t d = edit_distance(word, option);
-            if (d < best) {
-                best = d;
-                best_option = option;
-            }
-        }
-    }
+    const auto nearest = core::nearest_name(word, options);
     return "unknown " + std::string(what) + " " + quote(word) +
-           (best <= 2 ? " (did you mean " + quote(best_option) + "?)"
-                      : "; expected one of: " + join(options));
+           (nearest ? " (did you mean " + quote(*nearest) + "?)"
+                    : "; expected one of: " + join(options));
 }
 
 std::string number_text(double v) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "brume/error.h"
+#include "core/nearest_name.h"
 
 namespace brume::scene::reader {
 
@@ -63,37 +64,11 @@ std::string describe(const json& v) {
     }
 }
 
-namespace {
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-            diag = up;
-        }
-    }
-    return row[b.size()];
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& options) {
-    if (word.size() > 64) return "";
-    std::size_t best = 3;
-    std::string_view best_option;
-    for (std::string_view option : options) {
-        const std::size_t d = edit_distance(word, option);
-        if (d < best) {
-            best = d;
-            best_option = option;
-        }
-    }
-    return best <= 2 ? " (did you mean " + quote(best_option) + "?)" : "";
+    const auto nearest = core::nearest_name(word, options);
+    return nearest ? " (did you mean " + quote(*nearest) + "?)" : "";
 }
 
 std::string join(const std::vector<std::string_view>& items) {

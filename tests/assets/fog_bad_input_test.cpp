@@ -127,6 +127,17 @@ std::string recipe_error(const std::string& text) {
     return test::error_message_of([&] { assets::parse_recipe(text, "r.json"); });
 }
 
+TEST(RecipeBadInput, AHugeUnknownKeyIsNamedByItsFirstCharacters) {
+    // A key of a million characters: named by its first 64 and "...", in the pointer and in
+    // the reason alike, so the message stays readable (under 300 characters).
+    const std::string key(1000000, 'k');
+    const std::string message = recipe_error(R"({"version": 1, ")" + key + R"(": 1})");
+    EXPECT_LT(message.size(), 300u) << message.substr(0, 300);
+    EXPECT_EQ(message, "r.json: /" + key.substr(0, 64) + "...: unknown key \"" + key.substr(0, 64) +
+                           "...\"; expected one of: " +
+                           message.substr(message.find("expected one of: ") + 17));
+}
+
 TEST(RecipeBadInput, EachErrorNamesTheKeyAndTheReason) {
     const std::string sphere = R"({"type": "sphere", "center": [0, 0, 0], "radius": 4})";
     EXPECT_EQ(recipe_error(R"({"version": 1, "shapes": [{"type": "sphere", "center": [0, 0, 0],
