@@ -10,12 +10,15 @@ Progress::Progress(ProgressSink sink, std::chrono::milliseconds interval)
 void Progress::stage(std::string name, std::uint64_t total) {
     stage_ = std::move(name);
     total_ = std::max<std::uint64_t>(total, 1);
+    reported_ = 0;
     report(0.0);
 }
 
 void Progress::advance(std::uint64_t done) {
+    if (done < reported_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < interval_) return;
+    reported_ = done;
     report(std::min(1.0, double(done) / double(total_)));
 }
 

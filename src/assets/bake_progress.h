@@ -17,7 +17,9 @@ public:
                       std::chrono::milliseconds interval = std::chrono::milliseconds(250));
     // Starts a stage of `total` steps (reported at 0).
     void stage(std::string name, std::uint64_t total);
-    // Marks `done` of the stage's steps done; reports when the interval has passed.
+    // Marks `done` of the stage's steps done; reports when the interval has passed. A count
+    // below one already reported (a worker thread's older view) is ignored, so the
+    // fraction shown never goes back.
     void advance(std::uint64_t done);
     // Reports the stage complete.
     void finish();
@@ -29,6 +31,7 @@ private:
     std::chrono::steady_clock::time_point last_{};
     std::string stage_;
     std::uint64_t total_ = 1;
+    std::uint64_t reported_ = 0;  // the highest count reported in this stage
 };
 
 }  // namespace brume::assets

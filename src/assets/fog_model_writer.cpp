@@ -1,14 +1,9 @@
 #include "assets/fog_model_writer.h"
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "brume/error.h"
+#include "io/atomic_file.h"
 
 namespace brume::assets {
 
@@ -30,30 +25,14 @@ std::string fog_model_bytes(const BakedModel& model) {
 }
 
 void write_fog_model(const std::string& path, const BakedModel& model) {
-    namespace fs = std::filesystem;
     const std::string bytes = fog_model_bytes(model);
-    const fs::path target(path);
-    std::error_code ec;
-    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-    const fs::path temp = target.string() + fmt::format(".tmp{}", ::getpid());
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            throw Error(
-                fmt::format("{}: cannot write the fog model: {}", path, std::strerror(errno)));
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        out.flush();
-        if (!out) {
-            fs::remove(temp, ec);
-            throw Error(fmt::format("{}: writing the fog model failed", path));
-        }
-    }
-    fs::rename(temp, target, ec);
-    if (ec) {
-        const std::string reason = ec.message();
-        fs::remove(temp, ec);
-        throw Error(
-            fmt::format("{}: cannot rename the written model into place: {}", path, reason));
+    try {
+        // Whole or not at all: a temporary name beside the target, renamed once complete.
+        io::write_text_file(path, bytes);
+    } catch (const Error& e) {
+        std::string reason = e.what();
+        if (reason.rfind(path + ": ", 0) == 0) reason.erase(0, path.size() + 2);
+        throw Error(fmt::format("{}: cannot write the fog model: {}", path, reason));
     }
 }
 

@@ -64,8 +64,6 @@ std::string describe(const json& v) {
     }
 }
 
-namespace {}  // namespace
-
 std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& options) {
     const auto nearest = core::nearest_name(word, options);
     return nearest ? " (did you mean " + quote(*nearest) + "?)" : "";
@@ -424,8 +422,7 @@ public:
     // The pointer of the value being parsed now.
     std::string pointer() const {
         std::string out;
-        for (const Frame& f : frames_)
-            out += "/" + (f.is_array ? std::to_string(f.value->size()) : pointer_token(f.key));
+        for (std::size_t i = 0; i < frames_.size(); ++i) out += "/" + token(i);
         return out;
     }
 
@@ -472,11 +469,18 @@ private:
 
     std::string pointer_of_array() const {
         std::string out;
-        for (std::size_t i = 0; i + 1 < frames_.size(); ++i) {
-            const Frame& f = frames_[i];
-            out += "/" + (f.is_array ? std::to_string(f.value->size()) : pointer_token(f.key));
-        }
+        for (std::size_t i = 0; i + 1 < frames_.size(); ++i) out += "/" + token(i);
         return out;
+    }
+
+    // Frame i's part of a pointer. The innermost frame's array has not yet received the value
+    // being parsed, so its size is that value's index; an outer array already holds the
+    // container being parsed (open() inserts it first), so its index is size - 1.
+    std::string token(std::size_t i) const {
+        const Frame& f = frames_[i];
+        if (!f.is_array) return pointer_token(f.key);
+        const std::size_t n = f.value->size();
+        return std::to_string(i + 1 < frames_.size() && n > 0 ? n - 1 : n);
     }
 
     json* insert(json&& v) {

@@ -151,3 +151,23 @@ TEST(SceneHostile, MessagesStayReadable) {
 
 }  // namespace
 }  // namespace brume::scene
+
+namespace brume::scene {
+namespace {
+
+// Pointers inside arrays name the element being parsed: in an outer array that is the one
+// holding the container being read, in the innermost the value itself.
+TEST(SceneHostile, PointersInsideArraysNameTheElement) {
+    const auto error = [](const std::string& json) {
+        return test::error_message_of([&] { parse_scene(json, "scene.json", ""); });
+    };
+    EXPECT_THAT(error(R"({"brume_scene": 1, "lights": [{"type": "point"}, {"a": 1, "a": 2}]})"),
+                ::testing::HasSubstr("scene.json: /lights/1/a: duplicate key"));
+    EXPECT_THAT(error(R"({"brume_scene": 1, "x": [0, [1e400]]})"),
+                ::testing::HasSubstr("scene.json: /x/1/0: number"));
+    EXPECT_THAT(error(R"({"brume_scene": 1, "x": [[0], [1, 2, 1e400]]})"),
+                ::testing::HasSubstr("scene.json: /x/1/2: number"));
+}
+
+}  // namespace
+}  // namespace brume::scene

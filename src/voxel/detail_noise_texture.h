@@ -1,7 +1,9 @@
 // The detail noise on the GPU: a KTX2 file (src/voxel/ktx2.h) uploaded through a staging
 // buffer into a sampled 3D RGBA8 image, with the sampler it tiles with (linear filtering,
 // REPEAT on every axis: the noise is periodic, so the wrap is seamless). Loaded once at
-// set-up, not per frame.
+// set-up, not per frame. Destroying (or assigning over) one frees its image and sampler at
+// once: the owner keeps it alive while any recorded frame may sample it, or retires it
+// through its frames-in-flight ring (core/frame_ring.h) when it replaces it.
 #pragma once
 
 #include <string>

@@ -100,10 +100,23 @@ FogSample FogModelField::sample_lattice(glm::dvec3 lattice) const {
 }
 
 double FogModelField::optical_depth(glm::dvec3 p, glm::dvec3 d, double t0, double t1) const {
-    if (!(t1 > t0)) return 0.0;
-    // The parameters where the segment crosses a lattice plane, in order.
     const glm::dvec3 lp = (p - header_.origin) / header_.voxel_size;
     const glm::dvec3 ld = d / header_.voxel_size;
+    // Outside the lattice there is no fog: clip the segment to it first (slabs), so that an
+    // unbounded or far-reaching segment costs one piece per lattice plane inside, no more.
+    const glm::dvec3 extent = glm::dvec3(header_.grid.tiles) * double(shd::FOG_TILE_SPAN);
+    for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(lp[a]) || !std::isfinite(ld[a])) return 0.0;
+        if (ld[a] == 0.0) {
+            if (lp[a] < 0.0 || lp[a] > extent[a]) return 0.0;
+            continue;
+        }
+        const double ta = (0.0 - lp[a]) / ld[a], tb = (extent[a] - lp[a]) / ld[a];
+        t0 = std::max(t0, std::min(ta, tb));
+        t1 = std::min(t1, std::max(ta, tb));
+    }
+    if (!(t1 > t0)) return 0.0;
+    // The parameters where the segment crosses a lattice plane, in order.
     std::vector<double> cuts = {t0, t1};
     for (int a = 0; a < 3; ++a) {
         if (ld[a] == 0.0) continue;

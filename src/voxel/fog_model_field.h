@@ -46,7 +46,9 @@ public:
 
     // The integral of the density along the segment p + t d, t in [t0, t1] (d of unit
     // length): exact for the trilinear field, which is a cubic along the segment between two
-    // lattice planes, so two Gauss-Legendre points per piece integrate it exactly.
+    // lattice planes, so two Gauss-Legendre points per piece integrate it exactly. The
+    // segment may be unbounded (t1 = +inf): outside the lattice there is no fog. Non-finite
+    // p or d give 0.
     double optical_depth(glm::dvec3 p, glm::dvec3 d, double t0, double t1) const;
 
 private:

@@ -63,6 +63,23 @@ TEST(FogModelField, OpticalDepthIsTheIntegralOfTheSampledField) {
     EXPECT_NEAR(tau, sum, 1e-4 * sum);
 }
 
+// Outside the lattice there is no fog, so an unbounded segment, or one reaching a million
+// kilometres, has the optical depth of its part inside (the same pieces: equal to 1e-12
+// relative), and takes as long; a segment that is not a number has none.
+TEST(FogModelField, UnboundedSegmentsAreClippedToTheLattice) {
+    const assets::BakeResult b = test::bake_recipe_text(test::sphere_recipe(9.0, 1.0, 0.5), 2.0);
+    voxel::FogModelFile file =
+        voxel::FogModelFile::from_bytes("sphere.brumefog", assets::fog_model_bytes(b.model));
+    const voxel::FogModelField field(file);
+    const glm::dvec3 o(-30.0, 1.3, -0.7), d = glm::normalize(glm::dvec3(1.0, 0.1, 0.05));
+    const double inside = field.optical_depth(o, d, 0.0, 60.0);
+    ASSERT_GT(inside, 0.0);
+    EXPECT_NEAR(field.optical_depth(o, d, 0.0, INFINITY), inside, 1e-12 * inside);
+    EXPECT_NEAR(field.optical_depth(o, d, -1e12, 1e12), inside, 1e-12 * inside);
+    EXPECT_EQ(field.optical_depth(glm::dvec3(NAN), d, 0.0, 60.0), 0.0);
+    EXPECT_EQ(field.optical_depth(o, glm::dvec3(NAN), 0.0, 60.0), 0.0);
+}
+
 // Uniform and empty tiles sample as their value; outside the lattice the density is 0 and
 // the distance grows with the distance to the lattice's box; a position that is not a number
 // holds no fog and allows no step.

@@ -17,11 +17,11 @@ class Soak : public test::GpuTest {};
 // - Brume's own memory report (every image and buffer it allocated) may not grow at all:
 //   everything it allocates is sized by the first frames of each kind (the staging slots
 //   at their largest frame's need, the graph's images at the output size).
-// - The process's resident memory may grow by at most 4 MiB. Before the fix it grew by
-//   1.4-3.7 MB a frame (lavapipe compiling and keeping a shader variant per pass and frame,
-//   pipeline.cpp), 1.3-3.3 GB over these 900 frames; a leak of 4.7 KB a frame would pass
-//   4 MiB. Measured after the fix: 0 KiB (128.13 MiB at frame 100
-//   and at frame 999, validation on).
+// - The process's resident memory may grow by at most 4 MiB: a leak of 4.7 KB a frame
+//   exceeds it over these 900 frames, and a driver that compiles and keeps a shader variant
+//   per pass and frame (lavapipe with uniform-dependent branches, gpu/pipeline.cpp) grows
+//   1.4-3.7 MB a frame. Measured: 0 KiB (128.13 MiB at frame 100 and at frame 999,
+//   validation on).
 TEST_F(Soak, ThousandFramesOfEveryMediumKeepMemoryFlat) {
     soak::SoakOptions options;
     options.frames = 1000;
