@@ -17,7 +17,8 @@ set(allowed_voxel "core;gpu")
 # Tools.
 set(allowed_io "gpu")
 set(allowed_scene "io;core;gpu")
-set(allowed_assets "voxel;core;gpu;io")
+# The asset readers report JSON errors with the scene format's reader (scene/json_reader.h).
+set(allowed_assets "scene;voxel;core;gpu;io")
 # The demo host feeds the context through its public API (brume/volumetrics.h), as an
 # engine does; it records its own passes with the gpu layer.
 set(allowed_demo "core;gpu;io;scene")

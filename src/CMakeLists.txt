@@ -62,7 +62,7 @@ target_link_libraries(brume_reference PUBLIC brume_demo brume_scene brume_voxel 
 # The asset pipeline: VDB import, recipes, distance fields, tiling, block encoders, noise.
 brume_folder_library(brume_assets assets)
 target_link_libraries(brume_assets PUBLIC brume_voxel brume_core
-                      PRIVATE brume_io fmt::fmt nlohmann_json::nlohmann_json OpenVDB::openvdb TBB::tbb Threads::Threads)
+                      PRIVATE brume_scene brume_io fmt::fmt nlohmann_json::nlohmann_json OpenVDB::openvdb TBB::tbb Threads::Threads)
 brume_folder_library(brume_compare compare)
 target_link_libraries(brume_compare PUBLIC brume_io PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 brume_folder_library(brume_app app)

@@ -14,6 +14,7 @@
 
 #include "brume/error.h"
 #include "core/nearest_name.h"
+#include "scene/json_reader.h"
 
 namespace brume::assets {
 namespace {
@@ -28,41 +29,10 @@ struct Ctx {
     }
 };
 
-std::string quote(std::string_view s) {
-    constexpr std::size_t max_chars = 64;
-    std::string text = json(std::string(s.substr(0, max_chars)))
-                           .dump(-1, ' ', false, json::error_handler_t::replace);
-    if (s.size() > max_chars) text.insert(text.size() - 1, "...");
-    return text;
-}
-
-std::string describe(const json& v) {
-    switch (v.type()) {
-        case json::value_t::null:
-            return "null";
-        case json::value_t::boolean:
-            return v.get<bool>() ? "true" : "false";
-        case json::value_t::number_float:
-        case json::value_t::number_integer:
-        case json::value_t::number_unsigned:
-            return v.dump();
-        case json::value_t::string:
-            return "string " + quote(v.get_ref<const std::string&>());
-        case json::value_t::array:
-            return "an array of " + std::to_string(v.size()) +
-                   (v.size() == 1 ? " element" : " elements");
-        case json::value_t::object:
-            return "an object";
-        default:
-            return v.type_name();
-    }
-}
-
-std::string join(const std::vector<std::string_view>& items) {
-    std::string out;
-    for (std::string_view item : items) out += (out.empty() ? "" : ", ") + std::string(item);
-    return out;
-}
+// The scene format's message helpers, so that every JSON file Brume reads reports alike.
+using scene::reader::describe;
+using scene::reader::join;
+using scene::reader::quote;
 
 // "unknown key "octave" (did you mean "octaves"?)" or "...; expected one of: a, b".
 std::string unknown(std::string_view what, std::string_view word,
