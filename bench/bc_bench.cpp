@@ -93,17 +93,26 @@ struct Error {
     }
 };
 
+// Encodes `count` blocks (encode(k) gives block k) for as long as the benchmark runs, 16
+// texels each, and returns the last run's blocks for the error measurement.
+template <class Block, class Encode>
+std::vector<Block> timed_encode(benchmark::State& state, std::size_t count, const Encode& encode) {
+    std::vector<Block> out(count);
+    for (auto _ : state) {
+        for (std::size_t k = 0; k < count; ++k) out[k] = encode(k);
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(count) * 16);
+    return out;
+}
+
 // --- BC1 ---------------------------------------------------------------------------------
 
 template <class Encode>
 void bc1(benchmark::State& state, const Encode& encode) {
     const auto& blocks = image_blocks();
-    std::vector<bc::Block8> out(blocks.size());
-    for (auto _ : state) {
-        for (std::size_t k = 0; k < blocks.size(); ++k) out[k] = encode(blocks[k].data());
-        benchmark::DoNotOptimize(out.data());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(blocks.size()) * 16);
+    const auto out = timed_encode<bc::Block8>(
+        state, blocks.size(), [&](std::size_t k) { return encode(blocks[k].data()); });
     Error e;
     for (std::size_t k = 0; k < blocks.size(); ++k) {
         std::uint8_t d[64];
@@ -147,12 +156,8 @@ void bc3(benchmark::State& state, const Encode& encode) {
             }
         return b;
     }();
-    std::vector<bc::Block16> out(blocks.size());
-    for (auto _ : state) {
-        for (std::size_t k = 0; k < blocks.size(); ++k) out[k] = encode(blocks[k].data());
-        benchmark::DoNotOptimize(out.data());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(blocks.size()) * 16);
+    const auto out = timed_encode<bc::Block16>(
+        state, blocks.size(), [&](std::size_t k) { return encode(blocks[k].data()); });
     Error e;
     for (std::size_t k = 0; k < blocks.size(); ++k) {
         std::uint8_t d[64];
@@ -178,12 +183,8 @@ void BM_Bc3_StbDxtHighQual(benchmark::State& state) {
 template <class Encode>
 void bc4(benchmark::State& state, test::CorpusVolume kind, const Encode& encode) {
     const auto& blocks = volume_blocks(kind);
-    std::vector<bc::Block8> out(blocks.unit.size());
-    for (auto _ : state) {
-        for (std::size_t k = 0; k < out.size(); ++k) out[k] = encode(blocks, k);
-        benchmark::DoNotOptimize(out.data());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(out.size()) * 16);
+    const auto out = timed_encode<bc::Block8>(state, blocks.unit.size(),
+                                              [&](std::size_t k) { return encode(blocks, k); });
     Error e;
     for (std::size_t k = 0; k < out.size(); ++k) {
         float d[16];
@@ -230,12 +231,8 @@ template <class Encode>
 void bc5(benchmark::State& state, const Encode& encode) {
     const auto& r = volume_blocks(test::CorpusVolume::noisy_density);
     const auto& g = volume_blocks(test::CorpusVolume::sphere_sdf);
-    std::vector<bc::Block16> out(r.unit.size());
-    for (auto _ : state) {
-        for (std::size_t k = 0; k < out.size(); ++k) out[k] = encode(r, g, k);
-        benchmark::DoNotOptimize(out.data());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(out.size()) * 16);
+    const auto out = timed_encode<bc::Block16>(state, r.unit.size(),
+                                               [&](std::size_t k) { return encode(r, g, k); });
     Error e;
     for (std::size_t k = 0; k < out.size(); ++k) {
         float dr[16], dg[16];
@@ -279,13 +276,9 @@ void BM_Bc1Scalar_Brume_Sdf(benchmark::State& state) {
         state.range(0) != 0 ? bc::ScalarBound::at_most : bc::ScalarBound::nearest;
     // the scalar encoder is the slow one: a quarter of the slices keeps a run short
     const std::size_t count = blocks.unit.size() / 4;
-    std::vector<bc::Block8> out(count);
-    for (auto _ : state) {
-        for (std::size_t k = 0; k < count; ++k)
-            out[k] = bc::encode_bc1_scalar(blocks.unit[k].data(), bound);
-        benchmark::DoNotOptimize(out.data());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * std::int64_t(count) * 16);
+    const auto out = timed_encode<bc::Block8>(state, count, [&](std::size_t k) {
+        return bc::encode_bc1_scalar(blocks.unit[k].data(), bound);
+    });
     double sum_sq = 0.0, max_abs = 0.0;
     for (std::size_t k = 0; k < count; ++k) {
         float d[16];
