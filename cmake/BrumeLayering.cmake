@@ -12,8 +12,9 @@ set(allowed_core "gpu")
 set(allowed_atmosphere "core;gpu")
 set(allowed_froxel "atmosphere;core;gpu")
 set(allowed_composite "core;gpu")
-set(allowed_context "composite;froxel;atmosphere;core;gpu")
+set(allowed_context "composite;froxel;shadow;world;voxel;atmosphere;core;gpu")
 set(allowed_voxel "core;gpu")
+set(allowed_world "voxel;core;gpu")
 # Tools.
 set(allowed_io "gpu")
 set(allowed_scene "io;core;gpu")
@@ -22,9 +23,9 @@ set(allowed_assets "scene;voxel;core;gpu;io")
 # The demo host feeds the context through its public API (brume/volumetrics.h), as an
 # engine does; it records its own passes with the gpu layer.
 set(allowed_demo "core;gpu;io;scene")
-set(allowed_reference "demo;froxel;atmosphere;voxel;core;gpu;io;scene")
+set(allowed_reference "demo;froxel;atmosphere;world;voxel;core;gpu;io;scene")
 set(allowed_compare "io;gpu")
-set(allowed_app "demo;reference;compare;context;composite;atmosphere;assets;voxel;core;gpu;io;scene")
+set(allowed_app "demo;reference;compare;context;composite;atmosphere;assets;world;voxel;core;gpu;io;scene")
 
 set(failures "")
 file(GLOB folders RELATIVE ${SOURCE_DIR}/src ${SOURCE_DIR}/src/*)

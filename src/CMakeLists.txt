@@ -44,8 +44,12 @@ target_link_libraries(brume_context PUBLIC brume_composite brume_froxel brume_at
 # Voxel fog: the baked model format (read by tile), tile layout and block decoding.
 brume_folder_library(brume_voxel voxel)
 target_link_libraries(brume_voxel PUBLIC brume_core PRIVATE fmt::fmt)
+# The world volume: fog model instances, the tile allocator and indirection, the GPU tile
+# composite and the barrier distance field.
+brume_folder_library(brume_world world)
+target_link_libraries(brume_world PUBLIC brume_voxel brume_core PRIVATE fmt::fmt Threads::Threads)
 add_library(brume_runtime INTERFACE)
-target_link_libraries(brume_runtime INTERFACE brume_context brume_voxel)
+target_link_libraries(brume_runtime INTERFACE brume_context brume_world brume_voxel)
 add_library(brume::runtime ALIAS brume_runtime)
 
 # --- Tools --------------------------------------------------------------------------------
@@ -82,6 +86,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp
                    DEPENDS ${layered_sources} ${PROJECT_SOURCE_DIR}/cmake/BrumeLayering.cmake
                    COMMENT "layering of src/")
 add_custom_target(brume_layering ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp)
-foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_composite brume_context brume_voxel)
+foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_composite brume_context brume_voxel brume_world)
     add_dependencies(${t} brume_layering)
 endforeach()

@@ -42,8 +42,8 @@ struct WorldVolumeSettings {
     glm::uvec3 cells{43u, 13u, 43u};
     float cell_size_m = 240.0f;  // one tile spans it: voxels of cell_size_m / 15
     glm::vec3 origin_m{-5160.0f, -240.0f, -5160.0f};  // world position of cell (0, 0, 0)'s corner
-    std::uint32_t atlas_tiles = 4096;                  // tile slots (the 15-bit address: <= 32767)
-    std::uint32_t tile_updates_per_frame = 32;         // GPU tile writes per frame, nearest first
+    std::uint32_t atlas_tiles = 4096;                 // tile slots (the 15-bit address: <= 32767)
+    std::uint32_t tile_updates_per_frame = 32;        // GPU tile writes per frame, nearest first
     std::uint32_t max_instances = 65536;
 };
 

@@ -31,14 +31,14 @@ struct ModelRecord {
 
 // A compressed model tile the GPU model atlas must hold before a tile write that needs it.
 struct ModelTileLoad {
-    std::uint32_t model = 0;       // ModelRecord::index
-    std::uint64_t tile = 0;        // index in the model's tile table
+    std::uint32_t model = 0;                      // ModelRecord::index
+    std::uint64_t tile = 0;                       // index in the model's tile table
     const voxel::TilePayload* payload = nullptr;  // resident in the CPU cache this frame
 };
 
 // A live instance as the GPU composite reads it.
 struct InstanceRecord {
-    std::uint32_t model = 0;     // ModelRecord::index
+    std::uint32_t model = 0;         // ModelRecord::index
     glm::mat4 world_to_model{1.0f};  // world metres -> model metres (inverse of T R S)
     float scale = 1.0f;              // model metres -> world metres (distances)
     FogMaterial material;

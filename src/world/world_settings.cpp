@@ -1,0 +1,43 @@
+#include "world/world_settings.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "brume/error.h"
+#include "shared/fog_tile.h"
+
+namespace brume::world {
+
+void check_world_settings(const WorldVolumeSettings& s, const char* where) {
+    for (int a = 0; a < 3; ++a)
+        if (s.cells[a] == 0 || s.cells[a] > max_cells_per_axis)
+            throw Error(fmt::format("{}.cells: {} x {} x {}: each axis must be 1 to {}", where,
+                                    s.cells.x, s.cells.y, s.cells.z, max_cells_per_axis));
+    if (!(s.cell_size_m > 0.0f) || !std::isfinite(s.cell_size_m))
+        throw Error(
+            fmt::format("{}.cell_size_m: {}: must be finite and > 0", where, s.cell_size_m));
+    for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(s.origin_m[a]) ||
+            !std::isfinite(s.origin_m[a] + float(s.cells[a]) * s.cell_size_m))
+            throw Error(fmt::format("{}.origin_m: ({}, {}, {}): the grid must lie in finite space",
+                                    where, s.origin_m.x, s.origin_m.y, s.origin_m.z));
+    if (s.atlas_tiles == 0 || s.atlas_tiles > max_atlas_tiles)
+        throw Error(fmt::format("{}.atlas_tiles: {}: must be 1 to {} (a 15-bit address)", where,
+                                s.atlas_tiles, max_atlas_tiles));
+    if (s.tile_updates_per_frame == 0)
+        throw Error(
+            fmt::format("{}.tile_updates_per_frame: 0: no tile could ever be written", where));
+    if (s.max_instances == 0)
+        throw Error(fmt::format("{}.max_instances: 0: no instance could be placed", where));
+}
+
+float world_voxel_size(const WorldVolumeSettings& s) {
+    return s.cell_size_m / float(shd::FOG_TILE_SPAN);
+}
+
+glm::ivec3 world_cell_of(const WorldVolumeSettings& s, glm::vec3 position) {
+    return glm::ivec3(glm::floor((position - s.origin_m) / s.cell_size_m));
+}
+
+}  // namespace brume::world
