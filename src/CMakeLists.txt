@@ -39,8 +39,11 @@ target_link_libraries(brume_froxel PUBLIC brume_atmosphere brume_core PRIVATE fm
 # The composite: Brume's layers over the engine's colour.
 brume_folder_library(brume_composite composite)
 target_link_libraries(brume_composite PUBLIC brume_core PRIVATE fmt::fmt)
+# The volumetric shadow volume: the primary light's transmittance through the media.
+brume_folder_library(brume_shadow shadow)
+target_link_libraries(brume_shadow PUBLIC brume_core PRIVATE fmt::fmt)
 brume_folder_library(brume_context context)
-target_link_libraries(brume_context PUBLIC brume_composite brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
+target_link_libraries(brume_context PUBLIC brume_composite brume_shadow brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
 # Voxel fog: the baked model format (read by tile), tile layout and block decoding.
 brume_folder_library(brume_voxel voxel)
 target_link_libraries(brume_voxel PUBLIC brume_core PRIVATE fmt::fmt)
@@ -86,6 +89,6 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp
                    DEPENDS ${layered_sources} ${PROJECT_SOURCE_DIR}/cmake/BrumeLayering.cmake
                    COMMENT "layering of src/")
 add_custom_target(brume_layering ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layering.stamp)
-foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_composite brume_context brume_voxel brume_world)
+foreach(t brume_gpu brume_core brume_atmosphere brume_froxel brume_composite brume_context brume_voxel brume_world brume_shadow)
     add_dependencies(${t} brume_layering)
 endforeach()

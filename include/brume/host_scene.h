@@ -70,6 +70,9 @@ public:
     // the sky pass: the media and the air up to 10 km in front of every pixel. Off: the
     // sky pass covers the air alone (per-pixel aerial perspective), the fog is not drawn.
     void set_froxel_fog(bool enabled);
+    // The volumetric shadow volume (fog volumes shadow the fog's light and the surfaces);
+    // off, only the height fog's closed form dims the sun.
+    void set_volumetric_shadow(bool enabled);
     // steps > 0: instead of the froxel passes, the same media ray marched per pixel in that
     // many steps (the benchmarks' yardstick: much slower; the air stays the sky pass's);
     // 0: the froxel volume.

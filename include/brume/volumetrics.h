@@ -47,6 +47,15 @@ enum class ShadowDepth : std::uint32_t {
     reverse,  // larger is nearer the light (reverse-Z; Brume's own light-axis heights)
 };
 
+// The volumetric shadow volume (docs/pipeline.md): the primary directional light's
+// transmittance through the media in a light-aligned box around the camera, which the fog,
+// the sky and the engine's own surface lighting read (record_volumetric_shadow).
+struct ShadowVolumeDesc {
+    float range_m = 256.0f;        // half the side of the box (m): finite, > 0, <= 100 km
+    std::uint32_t resolution = 0;  // voxels along each axis, 8 to 512; 0: by quality
+                                   // (64, 96, 128, 160 for low .. ultra)
+};
+
 struct VolumetricsDesc {
     gpu::Context* context = nullptr;
     Quality quality = Quality::high;      // froxel size and slices, march steps: never code paths
@@ -63,6 +72,7 @@ struct VolumetricsDesc {
     // may use and stages its uploads per slot. Record and submit frames in the same order,
     // on the context's queue.
     std::uint32_t frames_in_flight = 3;
+    ShadowVolumeDesc shadow_volume;
 };
 
 // The engine's camera. Vulkan clip space (x right, y down, depth in [0, 1]), a right-handed
@@ -160,6 +170,20 @@ struct VolumetricsOptions {
     // > 0: the media ray marched per pixel in that many steps instead of the froxel volume
     // (the benchmarks' yardstick; the air stays the sky pass's). At most 65536.
     std::uint32_t fog_brute_force_steps = 0;
+    // The volumetric shadow volume: fog volumes shadow the light of the fog, the sky and the
+    // engine's surfaces. Off: only the height fog's closed form dims the light.
+    bool volumetric_shadow = true;
+};
+
+// The volumetric shadow volume as the engine's lighting reads it: include
+// shared/shadow_volume.h, define `float br_shadow_volume_fetch(vec3 uvw)` as a linear,
+// clamped fetch of `optical_depth`, include shared/shadow_volume_sample_body.h and multiply
+// the primary directional light by shadow_volume_transmittance(constants, world_position).
+// Valid for the frame it was recorded for; the constants say when it holds no sweep (then
+// only the height fog's closed form is read and the image's content is never touched).
+struct VolumetricShadow {
+    gpu::Buffer* constants = nullptr;  // shared/shadow_volume.h's ShadowVolumeConstants (uniform)
+    gpu::Image* optical_depth = nullptr;  // R16F 3D, sampled
 };
 
 // The atmosphere's tables for the engine's own lighting of surfaces: the transmittance
@@ -196,6 +220,13 @@ public:
     AtmosphereTables record_atmosphere(VkCommandBuffer cmd, gpu::GpuTimer* timer,
                                        const AtmosphereDesc& atmosphere, const SunDesc& sun,
                                        const MoonDesc& moon);
+
+    // Records the part of the frame the engine's own lighting needs before Brume's frame:
+    // the media's uploads and the volumetric shadow volume's sweep, into frame.command_buffer
+    // (checked as record() checks it). Returns the volume for the engine's lighting of its
+    // surfaces. record() with the same frame (the same frame_number) then goes on from there;
+    // without this call, record() does it itself.
+    VolumetricShadow record_volumetric_shadow(const VolumetricsFrame& frame);
 
     // The next frame uses no history, as after frame.camera_cut.
     void reset_history();

@@ -24,6 +24,14 @@ AtmosphereParams br_atmosphere() { return atm; }
 #include "shared/atmosphere_lut_body.h"
 #endif
 
+// The volumetric shadow volume of this frame (VolumetricsContext::record_volumetric_shadow).
+#include "shared/shadow_volume.h"
+layout(std140, set = 0, binding = 13) uniform ShadowVolume { ShadowVolumeConstants shadow_volume; };
+layout(set = 0, binding = 14) uniform sampler3D shadow_optical_depth;
+float br_shadow_volume_fetch(vec3 uvw) { return textureLod(shadow_optical_depth, uvw, 0.0f).r; }
+#include "shared/shadow_volume_sample_body.h"
+float br_volumetric_shadow(vec3 p) { return shadow_volume_transmittance(shadow_volume, p); }
+
 float br_cascade_texel(ivec3 texel) { return imageLoad(in_cascades, texel).r; }
 GpuPointLight br_point_light(uint index) { return lights[index]; }
 

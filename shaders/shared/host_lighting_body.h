@@ -7,6 +7,9 @@
 // side also defines:
 //   float br_cascade_texel(ivec3 texel);       stored light-axis height, layer = cascade
 //   GpuPointLight br_point_light(uint index);  index < frame.counts.y
+//   float br_volumetric_shadow(vec3 p);        the cascades' light's transmittance from p
+//                                              through the media (the volumetric shadow
+//                                              volume: shared/shadow_volume_sample_body.h)
 
 // Fraction of 4x4 texels (tent-weighted: a 3x3 grid of bilinear PCF taps) whose stored
 // occluder height is not above the receiver: soft, stable shadows of the cascades' light.
@@ -133,8 +136,10 @@ float surface_cascade_visibility(vec3 p, vec3 n, float view_depth) {
 
 // Outgoing radiance of a Lambertian surface at p (normal n, albedo a) towards the camera.
 vec3 shade_surface(vec3 p, vec3 n, vec3 albedo, float view_depth) {
-    // The sun and the moon; the cascades shadow the one they follow.
+    // The sun and the moon; the cascades and the media (the volumetric shadow volume: fog
+    // volumes and height fog between the surface and the light) shadow the one they follow.
     float shadowed = surface_cascade_visibility(p, n, view_depth);
+    if (shadowed > 0.0f) shadowed *= br_volumetric_shadow(p);
     bool moon_key = frame.cascade_light.w > 0.5f;
     vec3 l = vec3(frame.sun_direction);
     vec3 irradiance = host_sun_illuminance(p) * max(dot(n, l), 0.0f) * (moon_key ? 1.0f : shadowed);

@@ -93,6 +93,13 @@ void check_context_desc(const VolumetricsDesc& desc) {
              fmt::format("{} is outside 1 .. 3", desc.frames_in_flight));
     if (std::uint32_t(desc.color_output) > std::uint32_t(ColorOutput::separate))
         fail("VolumetricsDesc.color_output", "unknown mode");
+    if (!(desc.shadow_volume.range_m > 0.0f) || !(desc.shadow_volume.range_m <= 1.0e5f))
+        fail("VolumetricsDesc.shadow_volume.range_m",
+             fmt::format("{} must be finite, > 0 and at most 100 km", desc.shadow_volume.range_m));
+    if (desc.shadow_volume.resolution != 0 &&
+        (desc.shadow_volume.resolution < 8 || desc.shadow_volume.resolution > 512))
+        fail("VolumetricsDesc.shadow_volume.resolution",
+             fmt::format("{} is outside 8 .. 512 (0: by quality)", desc.shadow_volume.resolution));
 }
 
 void check_frame(const VolumetricsDesc& desc, const VolumetricsFrame& frame) {

@@ -3,6 +3,8 @@
 //   1. depth convert        the engine's depth -> Brume's reverse-Z infinite depth
 //   2. colour copy          ColorOutput::separate only: the engine's colour -> output
 //   3. atmosphere tables    when the atmosphere, sun or moon changed (atmosphere/)
+//   -  volumetric shadow    the cascades' light through the fog volumes (shadow/), swept
+//                           before the graph: the engine's lighting may read it first
 //   4. sky                  the sky layer: sky pixels, the air beyond the froxel volume
 //                           (atmosphere/)
 //   5. froxel volume        depth, populate, in-scatter, integrate, apply -> the fog layer
@@ -210,6 +212,10 @@ std::unique_ptr<VolumetricsContext> VolumetricsContext::create(const Volumetrics
                                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     s.no_cascades =
         make_image(ctx, "no cascades", VK_FORMAT_R32_SFLOAT, 1, 1, gpu::ImageKind::image2d_array);
+    s.shadow_volume = std::make_unique<shadow::ShadowVolume>(
+        ctx, *s.ring,
+        shadow::shadow_volume_settings(desc.quality, desc.shadow_volume.range_m,
+                                       desc.shadow_volume.resolution));
     return c;
 }
 
@@ -239,14 +245,21 @@ AtmosphereTables VolumetricsContext::record_atmosphere(VkCommandBuffer cmd, gpu:
     return {&s.atmosphere_luts->params_buffer(), &set.transmittance, &set.sky_irradiance};
 }
 
-void VolumetricsContext::record(const VolumetricsFrame& frame) {
-    VolumetricsState& s = *state_;
+// The first half of a frame: the checks, the ring, the media and lights, the graph's shape,
+// the constants and uploads, and the volumetric shadow sweep, which the engine's lighting
+// may read before Brume's frame (record_volumetric_shadow). record() goes on from here.
+static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
     const VolumetricsDesc& desc = s.desc;
     check_frame(desc, frame);
     if (s.last_frame_number && frame.clock.frame_number <= *s.last_frame_number)
         throw Error(
             fmt::format("frame.clock.frame_number: {} after {}; it must grow each recorded frame",
                         frame.clock.frame_number, *s.last_frame_number));
+    if (s.begun_frame)
+        throw Error(fmt::format(
+            "frame.clock.frame_number: {}: record_volumetric_shadow was called for frame {}, "
+            "which was never recorded",
+            frame.clock.frame_number, *s.begun_frame));
 
     core::PerspectiveDepth perspective;
     const CameraState camera = core::camera_from_matrices(
@@ -300,7 +313,8 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
     s.sky = atmosphere::SkyPass::constants(
         camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon, steps,
         froxel_air ? s.froxels->settings().far_m : 0.0f, frame.exposure);
-    froxel::FroxelFrame f;
+    froxel::FroxelFrame& f = s.froxel_frame;
+    f = {};
     if (shape.froxels) {
         f.camera = camera;
         f.previous = previous;
@@ -315,10 +329,47 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
         f.sky = &s.sky;
         f.atmosphere = atmosphere.enabled ? s.atmosphere_luts.get() : nullptr;
         s.froxels->prepare(rec, f);
-        s.froxel_history_reset = false;
-    } else if (s.froxels) {
-        s.froxel_history_reset = true;  // a frame without the volume breaks its history
     }
+
+    // The volumetric shadow volume: the cascades' light through this frame's fog volumes
+    // (as the froxel volume uploaded them), around the camera.
+    shadow::ShadowVolumeFrame sf;
+    sf.camera_position = camera.position;
+    sf.light_direction = glm::vec3(s.sky.cascade_light);
+    sf.height_fog = frame.media.height_fog;
+    if (shape.froxels && s.options.volumetric_shadow) {
+        sf.fog_volumes = s.froxels->frame_fog_volumes();
+        sf.density = &s.froxels->density_buffer();
+    }
+    sf.jitter_index = frame.clock.jitter_index;
+    sf.history_valid = !cut;
+    s.shadow_volume->record(rec, sf);
+
+    if (shape.froxels)
+        s.froxel_history_reset = false;
+    else if (s.froxels)
+        s.froxel_history_reset = true;  // a frame without the volume breaks its history
+    s.begun_frame = frame.clock.frame_number;
+    s.begun_shape = shape;
+}
+
+VolumetricShadow VolumetricsContext::record_volumetric_shadow(const VolumetricsFrame& frame) {
+    VolumetricsState& s = *state_;
+    begin_frame(s, frame);
+    return {&s.shadow_volume->constants_buffer(), &s.shadow_volume->optical_depth()};
+}
+
+void VolumetricsContext::record(const VolumetricsFrame& frame) {
+    VolumetricsState& s = *state_;
+    if (!s.begun_frame || *s.begun_frame != frame.clock.frame_number) {
+        begin_frame(s, frame);
+    } else {
+        // The first half was recorded by record_volumetric_shadow; the images may be new.
+        check_frame(s.desc, frame);
+    }
+    s.begun_frame.reset();
+    const GraphShape& shape = s.begun_shape;
+    gpu::Recorder rec(*s.context, frame.command_buffer, frame.timer);
 
     // The GPU side: the graph's passes (build_graph lists them in order).
     s.graph->bind_import(s.host_depth, *frame.depth);

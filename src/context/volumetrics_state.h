@@ -15,6 +15,7 @@
 #include "core/frame_ring.h"
 #include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
+#include "shadow/shadow_volume.h"
 #include "shared/depth_convention.h"
 
 namespace brume {
@@ -54,6 +55,8 @@ struct VolumetricsState {
     std::unique_ptr<atmosphere::AtmosphereLuts> atmosphere_luts;
     std::unique_ptr<atmosphere::SkyPass> sky_pass;
     std::unique_ptr<froxel::FroxelVolume> froxels;
+    // Created with the context (its settings are the description's).
+    std::unique_ptr<shadow::ShadowVolume> shadow_volume;
 
     // The atmosphere, sun and moon the tables were built for.
     AtmosphereDesc atmosphere;
@@ -65,6 +68,12 @@ struct VolumetricsState {
     std::vector<shd::GpuPointLight> lights, next_lights;  // the last frame's; this one's (reused)
     bool froxel_lights_current = false;                   // the froxel volume has `lights`
     bool froxel_history_reset = false;
+    // The frame whose first half (begin_frame: checks, uploads, the shadow sweep) is
+    // recorded and whose graph is not yet: record_volumetric_shadow's, for record().
+    std::optional<std::uint64_t> begun_frame;
+    GraphShape begun_shape;
+    CameraState begun_camera;
+    froxel::FroxelFrame froxel_frame;  // what the froxel volume's prepare was given
 };
 
 }  // namespace brume

@@ -14,6 +14,7 @@ void record_shadow_cascades_pass(gpu::Recorder& rec, HostSceneState& s);
 // Reads the G-buffer and cascades (and under an atmosphere its tables), writes lit HDR
 // colour.
 void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth,
-                          gpu::Image& color, const AtmosphereTables* atmosphere);
+                          gpu::Image& color, const AtmosphereTables* atmosphere,
+                          const VolumetricShadow& shadow);
 
 }  // namespace brume

@@ -11,6 +11,25 @@ void for_each_row(std::uint32_t rows, Fn&& fn) {
 }
 }  // namespace
 
+namespace shd {
+float HostCpuEvaluator::br_shadow_volume_fetch(vec3 uvw) const {
+    if (!shadow_texels) return 0.0f;
+    const ivec3 n(int(shadow_volume.size.x), int(shadow_volume.size.y), int(shadow_volume.size.z));
+    const vec3 p = clamp(uvw * vec3(n) - vec3(0.5f), vec3(0.0f), vec3(n - ivec3(1)));
+    const ivec3 p0 = ivec3(p);
+    const ivec3 p1 = min(p0 + ivec3(1), n - ivec3(1));
+    const vec3 f = p - vec3(p0);
+    auto at = [&](int x, int y, int z) {
+        return (*shadow_texels)[(std::size_t(z) * std::size_t(n.y) + std::size_t(y)) *
+                                    std::size_t(n.x) +
+                                std::size_t(x)];
+    };
+    auto row = [&](int y, int z) { return mix(at(p0.x, y, z), at(p1.x, y, z), f.x); };
+    return mix(mix(row(p0.y, p0.z), row(p1.y, p0.z), f.y),
+               mix(row(p0.y, p1.z), row(p1.y, p1.z), f.y), f.z);
+}
+}  // namespace shd
+
 CpuGBuffer reference_gbuffer(const HostSceneData& data, const shd::HostFrameConstants& frame) {
     CpuGBuffer g;
     g.width = static_cast<std::uint32_t>(frame.resolution.x);
@@ -56,12 +75,11 @@ std::vector<float> reference_shadow_cascades(const HostSceneData& data,
     return out;
 }
 
-std::vector<glm::vec4> reference_lighting(const HostSceneData& data,
-                                          const shd::HostFrameConstants& frame,
-                                          const std::vector<float>& depth,
-                                          const std::vector<glm::vec4>& normal,
-                                          const std::vector<glm::vec4>& albedo,
-                                          const std::vector<float>& cascades) {
+std::vector<glm::vec4> reference_lighting(
+    const HostSceneData& data, const shd::HostFrameConstants& frame,
+    const std::vector<float>& depth, const std::vector<glm::vec4>& normal,
+    const std::vector<glm::vec4>& albedo, const std::vector<float>& cascades,
+    const shd::ShadowVolumeConstants& shadow_volume, const std::vector<float>* shadow_texels) {
     const auto w = static_cast<std::uint32_t>(frame.resolution.x);
     const auto h = static_cast<std::uint32_t>(frame.resolution.y);
     std::vector<glm::vec4> out(std::size_t(w) * h);
@@ -70,6 +88,8 @@ std::vector<glm::vec4> reference_lighting(const HostSceneData& data,
         e.frame = frame;
         e.data = &data;
         e.cascade_texels = &cascades;
+        e.shadow_volume = shadow_volume;
+        e.shadow_texels = shadow_texels;
         for (std::uint32_t x = 0; x < w; ++x) {
             const std::size_t i = std::size_t(y) * w + x;
             glm::vec3 origin, dir;

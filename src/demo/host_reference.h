@@ -7,6 +7,7 @@
 
 #include "demo/host_state.h"
 #include "shared/host_scene.h"
+#include "shared/shadow_volume.h"
 
 namespace brume::shd {
 
@@ -15,6 +16,10 @@ struct HostCpuEvaluator {
     HostFrameConstants frame{};
     const HostSceneData* data = nullptr;
     const std::vector<float>* cascade_texels = nullptr;  // layer-major, res * res per layer
+    // The volumetric shadow volume: its constants (by default none: origin.w = 0 and no
+    // height fog, so the light is unshadowed by media) and its texels, x fastest.
+    ShadowVolumeConstants shadow_volume{};
+    const std::vector<float>* shadow_texels = nullptr;
 
     float br_terrain_texel(ivec2 t) const {
         return data->terrain.heights_m[std::size_t(t.y) * data->terrain.width + std::size_t(t.x)];
@@ -27,6 +32,11 @@ struct HostCpuEvaluator {
             *cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
     }
 
+    // Trilinear between voxel centres, clamped at the edges (the sampler's behaviour).
+    float br_shadow_volume_fetch(vec3 uvw) const;
+    float br_volumetric_shadow(vec3 p) { return shadow_volume_transmittance(shadow_volume, p); }
+
+#include "shared/shadow_volume_sample_body.h"
 #include "shared/scene_sdf_body.h"
 #include "shared/host_camera_body.h"
 #include "shared/host_lighting_body.h"
@@ -52,6 +62,8 @@ std::vector<glm::vec4> reference_lighting(const HostSceneData& data,
                                           const std::vector<float>& depth,
                                           const std::vector<glm::vec4>& normal,
                                           const std::vector<glm::vec4>& albedo,
-                                          const std::vector<float>& cascades);
+                                          const std::vector<float>& cascades,
+                                          const shd::ShadowVolumeConstants& shadow_volume = {},
+                                          const std::vector<float>* shadow_texels = nullptr);
 
 }  // namespace brume

@@ -150,17 +150,7 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
         record_gbuffer_pass(rec, s, depth);
         record_shadow_cascades_pass(rec, s);
     }
-    AtmosphereTables tables;
-    if (s.scene.atmosphere.enabled) {
-        tables = s.volumetrics->record_atmosphere(cmd, timer, s.scene.atmosphere, s.scene.sun,
-                                                  s.scene.moon);
-    }
-    {
-        gpu::Recorder rec(*s.context, cmd, timer);
-        record_lighting_pass(rec, s, depth, color, s.scene.atmosphere.enabled ? &tables : nullptr);
-    }
-
-    // Brume's part, from a frame description as an engine fills it.
+    // Brume's frame description, as an engine fills it.
     ShadowCascades& cascades = s.shadow_cascades;
     cascades.image = &s.cascades;
     cascades.count = shd::BR_CASCADE_COUNT;
@@ -193,6 +183,21 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
     fill_scene_frame(s.scene, s.fog_volumes, f);
     f.cascades = cascades;
     s.volumetrics->set_options(s.options);
+    // The part of Brume's frame the lighting reads: the volumetric shadow volume, so that fog
+    // shadows the ground and walls.
+    const VolumetricShadow shadow = s.volumetrics->record_volumetric_shadow(f);
+    AtmosphereTables tables;
+    if (s.scene.atmosphere.enabled) {
+        tables = s.volumetrics->record_atmosphere(cmd, timer, s.scene.atmosphere, s.scene.sun,
+                                                  s.scene.moon);
+    }
+    {
+        gpu::Recorder rec(*s.context, cmd, timer);
+        record_lighting_pass(rec, s, depth, color, s.scene.atmosphere.enabled ? &tables : nullptr,
+                             shadow);
+    }
+
+    // Brume's part.
     s.volumetrics->record(f);
     s.previous_camera = s.camera;
     s.has_previous = true;
@@ -200,6 +205,9 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
 
 void HostScene::set_sky_pass(bool enabled) {
     state_->options.sky = enabled;
+}
+void HostScene::set_volumetric_shadow(bool enabled) {
+    state_->options.volumetric_shadow = enabled;
 }
 void HostScene::set_froxel_fog(bool enabled) {
     state_->options.froxel_fog = enabled;

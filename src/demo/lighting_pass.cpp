@@ -5,9 +5,10 @@
 namespace brume {
 
 void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth,
-                          gpu::Image& color, const AtmosphereTables* atmosphere) {
+                          gpu::Image& color, const AtmosphereTables* atmosphere,
+                          const VolumetricShadow& shadow) {
     gpu::ScopedPass pass(rec, "host lighting");
-    std::array<gpu::Bind, 13> binds = {{{"frame", &s.frame_buffer},
+    std::array<gpu::Bind, 15> binds = {{{"frame", &s.frame_buffer},
                                         {"terrain_heights", &s.terrain_heights},
                                         {"primitives", &s.primitive_buffer},
                                         {"lights", &s.light_buffer},
@@ -16,8 +17,10 @@ void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& dep
                                         {"in_albedo", &s.albedo},
                                         {"in_cascades", &s.cascades},
                                         {"out_color", &color},
-                                        {"out_sun_visibility", &s.sun_visibility}}};
-    std::size_t count = 10;
+                                        {"out_sun_visibility", &s.sun_visibility},
+                                        {"shadow_volume", shadow.constants},
+                                        {"shadow_optical_depth", shadow.optical_depth}}};
+    std::size_t count = 12;
     const char* shader = "host/lighting";
     if (atmosphere) {
         // Under an atmosphere: the sun through the air to each surface, the sky's ambient.

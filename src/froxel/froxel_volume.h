@@ -139,6 +139,10 @@ public:
     glm::uvec3 grid() const { return grid_; }
     const shd::FroxelConstants& constants() const { return constants_; }
     std::uint32_t fog_volume_count() const { return std::uint32_t(volumes_.size()); }
+    // This frame's fog volumes as uploaded (after prepare: their textures' scroll applied)
+    // and their density texel pool, for the other features that read the same media.
+    std::span<const shd::GpuFogVolume> frame_fog_volumes() const { return frame_volumes_; }
+    gpu::Buffer& density_buffer() { return density_buffer_; }
 
     // The frame's images (after record): froxel depth (2D, slice coordinate), populate's
     // media and radiance, and the integrated light (pre-exposed) and transmittance.

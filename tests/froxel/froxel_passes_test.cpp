@@ -83,6 +83,10 @@ class FroxelPasses : public test::GpuTest {};
 TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     const Scene scene = foggy_scene();
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
+    // The surfaces' light must not change between the two frames: without the froxel volume
+    // the fog volumes cast no volumetric shadow, so neither frame has one here (the shadow
+    // volume's own tests are tests/shadow/).
+    host.set_volumetric_shadow(false);
     io::ImageRGBA32F lit;
     {
         host.set_froxel_fog(false);
