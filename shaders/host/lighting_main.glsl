@@ -51,7 +51,8 @@ void main() {
         vec3 n = imageLoad(in_normal, pixel).xyz;
         vec3 albedo = imageLoad(in_albedo, pixel).rgb;
         color = shade_surface(p, n, albedo, view_depth);
-        sun_visibility = surface_cascade_visibility(p, n, view_depth);
+        // The cascades' light's visibility: the scene's shadows times the media's (the AOV).
+        sun_visibility = surface_cascade_visibility(p, n, view_depth) * br_volumetric_shadow(p);
     }
     // The colour target holds pre-exposed radiance (frame.trace.w: the exposure), so that
     // half floats keep HDR highlights and the sun's disk.

@@ -17,7 +17,7 @@ namespace {
 constexpr std::uint32_t k_max_bin_entries = 1u << 18;
 constexpr std::uint32_t k_max_fog_volumes = 4096;
 
-// Radical inverse of i in base 2 (van der Corput): 0.5, 0.25, 0.75, 0.125, ...
+// Radical inverse of i in base 2 (van der Corput): 0, 0.5, 0.25, 0.75, 0.125, ...
 float van_der_corput(std::uint32_t i) {
     float f = 1.0f, r = 0.0f;
     while (i > 0) {
@@ -230,7 +230,11 @@ void ShadowVolume::record(gpu::Recorder& rec, const ShadowVolumeFrame& frame) {
                                          volumes_.size() * sizeof(volumes_[0])) == 0);
     const bool history = frame.history_valid && has_history_ && same_media && light == last_light_;
     accumulated_ = history ? accumulated_ + 1 : 1;
-    k.sweep.x = van_der_corput((accumulated_ - 1) % 32u + 1u);
+    // The offsets 0.5 + van der Corput (mod 1): the midpoint on a reset frame, and after 2^m
+    // frames the points k / 2^m, a lattice whose running mean integrates a jump in density
+    // to within 1 / 2^m of a sub-step.
+    const float offset = 0.5f + van_der_corput((accumulated_ - 1) % 32u);
+    k.sweep.x = offset >= 1.0f ? offset - 1.0f : offset;
     k.sweep.y = std::max(1.0f / float(accumulated_), settings_.history_floor);
     k.sweep.z = history ? 1.0f : 0.0f;
     k.history = glm::ivec4(history ? origin - last_origin_ : glm::ivec3(0), 0);

@@ -283,9 +283,10 @@ TEST_F(ShadowVolumeTest, ConvergedTransmittanceMatchesExactOpticalDepth) {
         // where the face falls in the step, so the mean of |error| stays below bound / 2.
         EXPECT_LT(shadowed / double(in_shadow), 0.5 * bound);
         EXPECT_LT(sum / double(count), 0.5 * bound);
-        std::printf("light (%.2f %.2f %.2f): worst %.2f of the bound, mean |dtau| %.4f in shadow "
-                    "(bound %.4f)\n",
-                    light.x, light.y, light.z, worst, shadowed / double(in_shadow), bound);
+        std::printf(
+            "light (%.2f %.2f %.2f): worst %.2f of the bound, mean |dtau| %.4f in shadow "
+            "(bound %.4f)\n",
+            light.x, light.y, light.z, worst, shadowed / double(in_shadow), bound);
     }
 }
 
