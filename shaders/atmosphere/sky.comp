@@ -3,7 +3,8 @@
 // The sky and aerial perspective: pixels where the host's depth is 0 (nothing opaque) get
 // the atmosphere's sky radiance of all orders for the sun and the moon, with their disks,
 // and below the horizon the planet's ground seen through the air; opaque pixels are seen
-// through the air in front of them, the sun's in-scatter shadowed by the host's cascades.
+// through the air in front of them, the sun's in-scatter shadowed by the host's cascades
+// and the volumetric shadow volume.
 #include "atmosphere/atmosphere_common.glsl"
 #include "shared/sky_pass.h"
 
@@ -36,7 +37,17 @@ vec3 br_multiple_scattering_lut(vec2 uv) { return textureLod(multiple_scattering
 float br_cascade_texel(ivec3 texel) { return texelFetch(cascades, texel, 0).r; }
 #include "shared/sky_pass_body.h"
 #define BR_ATMOSPHERE_AERIAL_PERSPECTIVE
-float br_light_visibility(vec3 p) { return sky_cascade_visibility(p); }
+// The cascades' light in the air is shadowed by the scene (the cascades) and by the media
+// (the volumetric shadow volume: fog volumes near the camera, the height fog's closed form).
+#include "shared/shadow_volume.h"
+layout(std140, set = 0, binding = 12) uniform ShadowVolume { ShadowVolumeConstants shadow_volume; };
+layout(set = 0, binding = 13) uniform sampler3D shadow_optical_depth;
+float br_shadow_volume_fetch(vec3 uvw) { return textureLod(shadow_optical_depth, uvw, 0.0f).r; }
+#include "shared/shadow_volume_sample_body.h"
+float br_light_visibility(vec3 p) {
+    float v = sky_cascade_visibility(p);
+    return v > 0.0f ? v * shadow_volume_transmittance(shadow_volume, p) : 0.0f;
+}
 #include "shared/atmosphere_lut_body.h"
 
 void main() {

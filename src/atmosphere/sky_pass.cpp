@@ -55,7 +55,8 @@ shd::SkyConstants SkyPass::constants(const CameraState& camera, std::uint32_t wi
 
 void SkyPass::record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyConstants& constants,
                      gpu::Image& depth, gpu::Image& sky_in_scatter, gpu::Image& sky_transmittance,
-                     gpu::Image& cascades) {
+                     gpu::Image& cascades, gpu::Buffer& shadow_volume,
+                     gpu::Image& shadow_optical_depth) {
     rec.update_buffer(constants_, &constants, sizeof(constants));
     gpu::ScopedPass pass(rec, "atmosphere sky");
     auto& p = context_.pipeline("atmosphere/sky");
@@ -72,7 +73,9 @@ void SkyPass::record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyCon
                   {"sky", &constants_},
                   {"sky_irradiance_lut", &set.sky_irradiance},
                   {"multiple_scattering_lut", &set.multiple_scattering},
-                  {"cascades", &cascades, rec.context().nearest_clamp_sampler()}},
+                  {"cascades", &cascades, rec.context().nearest_clamp_sampler()},
+                  {"shadow_volume", &shadow_volume},
+                  {"shadow_optical_depth", &shadow_optical_depth}},
                  nullptr, 0,
                  p.groups_for({std::uint32_t(constants.resolution.x),
                                std::uint32_t(constants.resolution.y), 1}));

@@ -38,10 +38,12 @@ public:
     // depth: Brume's R32_SFLOAT reverse-Z (0 = sky); the layer, both R16G16B16A16_SFLOAT and
     // written whole: sky_in_scatter the light added in front of each pixel (pre-exposed; the
     // sky where no surface is), sky_transmittance the transmittance through that air (0 over
-    // the sky); cascades: the host's (a 2D array image, sampled).
+    // the sky); cascades: the host's (a 2D array image, sampled); the volumetric shadow
+    // volume (shared/shadow_volume.h's constants and its R16F optical depth): the media's
+    // shadow on the cascades' light in the air.
     void record(gpu::Recorder& rec, AtmosphereLuts& luts, const shd::SkyConstants& constants,
                 gpu::Image& depth, gpu::Image& sky_in_scatter, gpu::Image& sky_transmittance,
-                gpu::Image& cascades);
+                gpu::Image& cascades, gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth);
 
 private:
     gpu::Context& context_;

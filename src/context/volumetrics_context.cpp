@@ -132,7 +132,8 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
             [&s](gpu::Recorder& rec, core::PassResources& r) {
                 s.sky_pass->record(rec, *s.atmosphere_luts, s.sky, r.image(s.brume_depth),
                                    r.image(s.sky_in_scatter), r.image(s.sky_transmittance),
-                                   r.image(s.cascades));
+                                   r.image(s.cascades), s.shadow_volume->constants_buffer(),
+                                   s.shadow_volume->optical_depth());
             });
     }
     // 5. The froxel volume: the fog layer, the media and the air in front of every pixel up

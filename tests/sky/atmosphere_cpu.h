@@ -10,6 +10,7 @@
 #include "io/gpu_readback.h"
 #include "io/image.h"
 #include "shared/atmosphere.h"
+#include "shared/shadow_volume.h"
 #include "shared/sky_pass.h"
 
 namespace brume::shd {
@@ -91,8 +92,17 @@ struct AtmosphereCpu {
     }
 
 #include "shared/sky_pass_body.h"
+    // The volumetric shadow volume as sky.comp reads it: by default none (origin.w = 0) and
+    // no height fog, which leaves the light unshadowed by media.
+    ShadowVolumeConstants shadow_volume{};
+    float br_shadow_volume_fetch(vec3) const {
+        return 0.0f;
+    }
+#include "shared/shadow_volume_sample_body.h"
     float br_light_visibility(vec3 p) {
-        return shadows ? sky_cascade_visibility(p) : 1.0f;
+        if (!shadows) return 1.0f;
+        const float v = sky_cascade_visibility(p);
+        return v > 0.0f ? v * shadow_volume_transmittance(shadow_volume, p) : 0.0f;
     }
 #define BR_ATMOSPHERE_MULTIPLE_SCATTERING_LUT
 #define BR_ATMOSPHERE_SCATTERING_LUT

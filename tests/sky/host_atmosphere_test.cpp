@@ -40,6 +40,8 @@ struct HostAtmosphereCpu {
         return AtmosphereCpu::bilinear(*irradiance_table, uv);
     }
     AtmosphereParams br_atmosphere() const { return atmosphere_params; }
+    // The scenes here hold no media: nothing shadows the light but the cascades.
+    float br_volumetric_shadow(vec3) const { return 1.0f; }
 
 #define BR_HOST_ATMOSPHERE
 #include "shared/scene_sdf_body.h"
