@@ -31,6 +31,11 @@ float br_density_texel(uint i) { return float((density_words[i >> 2] >> ((i & 3u
 uint br_volume_bin_entry(uint bin, uint k) { return bin_entries[bins[bin].x + k]; }
 GpuPointLight br_point_light(uint i) { return lights[i]; }
 float br_cascade_texel(ivec3 texel) { return texelFetch(cascades, texel, 0).r; }
+#include "shared/shadow_volume.h"
+layout(std140, set = 0, binding = 11) uniform ShadowVolume { ShadowVolumeConstants shadow_volume; };
+layout(set = 0, binding = 12) uniform sampler3D shadow_optical_depth;
+float br_shadow_volume_fetch(vec3 uvw) { return textureLod(shadow_optical_depth, uvw, 0.0f).r; }
+#include "shared/shadow_volume_sample_body.h"
 #include "shared/froxel_media_body.h"
 #include "shared/sky_pass_body.h"
 #include "shared/froxel_in_scatter_body.h"

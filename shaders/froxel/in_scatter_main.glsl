@@ -27,6 +27,13 @@ AtmosphereParams br_atmosphere() { return atm; }
 #include "shared/atmosphere_lut_body.h"
 #endif
 
+// The volumetric shadow volume: the cascades' light through the media.
+#include "shared/shadow_volume.h"
+layout(std140, set = 0, binding = 11) uniform ShadowVolume { ShadowVolumeConstants shadow_volume; };
+layout(set = 0, binding = 12) uniform sampler3D shadow_optical_depth;
+float br_shadow_volume_fetch(vec3 uvw) { return textureLod(shadow_optical_depth, uvw, 0.0f).r; }
+#include "shared/shadow_volume_sample_body.h"
+
 #include "shared/froxel_in_scatter_body.h"
 
 void main() {

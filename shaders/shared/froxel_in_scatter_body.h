@@ -2,7 +2,10 @@
 // A function body header; the includer has `FroxelConstants froxel` and `SkyConstants sky`
 // (the directional lights and which one the cascades follow), and with BR_FROXEL_ATMOSPHERE
 // the atmosphere's body (atmosphere_lut_body.h with the multiple-scattering and
-// sky-irradiance tables) and `AtmosphereParams br_atmosphere()`.
+// sky-irradiance tables) and `AtmosphereParams br_atmosphere()`. It also has
+// `ShadowVolumeConstants shadow_volume` and defines `float br_shadow_volume_fetch(vec3 uvw)`
+// (the volumetric shadow volume: shared/shadow_volume.h), and includes
+// shared/shadow_volume_sample_body.h first.
 
 // A directional light's illuminance at p: at the top of the atmosphere times the
 // transmittance to it (the planet hides it below the horizon), or the scene's constant.
@@ -33,14 +36,16 @@ void froxel_in_scatter_at(vec3 p, vec3 view_dir, vec4 media, vec4 radiance, vec3
     bool moon_key = sky.cascade_light.w > 0.5f;
     bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
     vec3 S = vec3(radiance) * (sigma_t / froxel.exposure.x);
-    // The directional lights reach p through the height fog (closed form) and past the
-    // cascades; the fog volumes' shadows are the volumetric shadow volume's to give.
+    // The directional lights reach p past the cascades and through the media: the one the
+    // cascades follow through the volumetric shadow volume (the fog volumes, and the height
+    // fog's closed form), the other through the height fog alone (closed form).
+    float key_fog = shadow_volume_transmittance(shadow_volume, p);
     vec3 l = vec3(sky.sun_direction);
-    float sun_fog = froxel_height_fog_transmittance(froxel, p, l, 1.0e5f);
+    float sun_fog = moon_key ? froxel_height_fog_transmittance(froxel, p, l, 1.0e5f) : key_fog;
     S += sigma_s * froxel_light_illuminance(p, l, vec3(sky.sun_illuminance)) *
          (dual_hg_phase(dot(view_dir, l), phase.x, phase.y, phase.z) * (moon_key ? 1.0f : visibility) * sun_fog);
     vec3 m = vec3(sky.moon_direction);
-    float moon_fog = froxel_height_fog_transmittance(froxel, p, m, 1.0e5f);
+    float moon_fog = moon_key ? key_fog : froxel_height_fog_transmittance(froxel, p, m, 1.0e5f);
     if (moon)
         S += sigma_s * froxel_light_illuminance(p, m, vec3(sky.moon_illuminance)) *
              (dual_hg_phase(dot(view_dir, m), phase.x, phase.y, phase.z) * (moon_key ? visibility : 1.0f) *

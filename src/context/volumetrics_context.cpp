@@ -329,6 +329,9 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         f.ground_luminance = frame.media.ground_luminance;
         f.sky = &s.sky;
         f.atmosphere = atmosphere.enabled ? s.atmosphere_luts.get() : nullptr;
+        // Read when the passes execute: by then the sweep below has written this frame's.
+        f.shadow_constants = &s.shadow_volume->constants_buffer();
+        f.shadow_optical_depth = &s.shadow_volume->optical_depth();
         s.froxels->prepare(rec, f);
     }
 
@@ -345,6 +348,7 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
     sf.jitter_index = frame.clock.jitter_index;
     sf.history_valid = !cut;
     s.shadow_volume->record(rec, sf);
+    f.shadow_optical_depth = &s.shadow_volume->optical_depth();  // the image it just wrote
 
     if (shape.froxels)
         s.froxel_history_reset = false;

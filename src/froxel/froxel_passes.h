@@ -30,7 +30,8 @@ struct FroxelPassResources {
 void record_froxel_depth_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth);
 void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades);
 void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
-                            atmosphere::AtmosphereLuts* atmosphere);
+                            atmosphere::AtmosphereLuts* atmosphere, gpu::Buffer& shadow_volume,
+                            gpu::Image& shadow_optical_depth);
 void record_integrate_pass(gpu::Recorder& rec, FroxelPassResources& r);
 void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth,
                        gpu::Image& fog_in_scatter, gpu::Image& fog_transmittance,

@@ -317,6 +317,8 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
 
 void FroxelVolume::check_frame(const FroxelFrame& frame) const {
     if (!frame.sky) throw Error("froxel volume: a frame needs the sky constants");
+    if (!frame.shadow_constants || !frame.shadow_optical_depth)
+        throw Error("froxel volume: a frame needs the volumetric shadow volume");
     if (!graph_) throw Error("froxel volume: declare its passes in a frame graph first");
     if (!(frame.pre_exposure > 0.0f) || !std::isfinite(frame.pre_exposure))
         throw Error("froxel volume: the pre-exposure must be positive and finite");
@@ -428,7 +430,9 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
                               {"fog_transmittance", &g.image(inputs_.transmittance)},
                               {"bins", &bin_buffer_},
                               {"bin_entries", &bin_entry_buffer_},
-                              {"density", &density_buffer_}},
+                              {"density", &density_buffer_},
+                              {"shadow_volume", frame_->shadow_constants},
+                              {"shadow_optical_depth", frame_->shadow_optical_depth}},
                              &push, sizeof(push), p.groups_for({width_, height_, 1}));
             });
         return;
@@ -481,7 +485,8 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         },
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
-            record_in_scatter_pass(rec, r, frame_->atmosphere);
+            record_in_scatter_pass(rec, r, frame_->atmosphere, *frame_->shadow_constants,
+                                   *frame_->shadow_optical_depth);
         });
     graph.add_pass(
         "froxel integrate",

@@ -96,6 +96,11 @@ struct FroxelFrame {
     glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};  // the ambient without an atmosphere
     const shd::SkyConstants* sky = nullptr;            // directional lights, cascades (sky_pass.h)
     atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
+    // The volumetric shadow volume the in-scatter reads (shared/shadow_volume.h's constants
+    // and its R16F optical depth), read when the passes execute: the cascades' light
+    // through the media.
+    gpu::Buffer* shadow_constants = nullptr;
+    gpu::Image* shadow_optical_depth = nullptr;
 };
 
 // The frame graph's images the volume's passes read and write beside its own.

@@ -7,16 +7,19 @@ namespace brume::froxel {
 // The directional lights through the phase function plus the populate radiance, over the
 // RGB extinction, with the atmosphere's air when there is one (froxel/in_scatter*.comp).
 void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
-                            atmosphere::AtmosphereLuts* atmosphere) {
+                            atmosphere::AtmosphereLuts* atmosphere, gpu::Buffer& shadow_volume,
+                            gpu::Image& shadow_optical_depth) {
     gpu::ScopedPass pass(rec, "froxel in-scatter");
-    std::array<gpu::Bind, 11> binds = {{{"froxel", &r.constants},
+    std::array<gpu::Bind, 13> binds = {{{"froxel", &r.constants},
                                         {"sky", &r.sky},
                                         {"media", &r.media},
                                         {"radiance", &r.radiance},
                                         {"phase_image", &r.phase},
                                         {"out_in_scatter", &r.scatter},
-                                        {"out_extinction", &r.extinction}}};
-    std::size_t count = 7;
+                                        {"out_extinction", &r.extinction},
+                                        {"shadow_volume", &shadow_volume},
+                                        {"shadow_optical_depth", &shadow_optical_depth}}};
+    std::size_t count = 9;
     const char* shader = "froxel/in_scatter";
     if (atmosphere) {
         atmosphere::LutSet& luts = atmosphere->current();

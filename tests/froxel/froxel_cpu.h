@@ -14,6 +14,7 @@
 #include "shared/host_scene.h"
 #include "shared/integration.h"
 #include "shared/phase.h"
+#include "shared/shadow_volume.h"
 #include "shared/sky_pass.h"
 
 namespace brume::shd {
@@ -78,6 +79,28 @@ struct FroxelCpu {
     }
     static bool isnan(float x) { return std::isnan(x); }
     static bool isinf(float x) { return std::isinf(x); }
+    // The volumetric shadow volume: its constants (the context's) and texels, x fastest
+    // (null: the readers see no sweep, only the height fog's closed form).
+    ShadowVolumeConstants shadow_volume{};
+    const std::vector<float>* shadow_texels = nullptr;
+    float br_shadow_volume_fetch(vec3 uvw) const {
+        if (!shadow_texels) return 0.0f;
+        const ivec3 n(int(shadow_volume.size.x), int(shadow_volume.size.y),
+                      int(shadow_volume.size.z));
+        const vec3 q = clamp(uvw * vec3(n) - vec3(0.5f), vec3(0.0f), vec3(n - ivec3(1)));
+        const ivec3 a = ivec3(q);
+        const ivec3 b = min(a + ivec3(1), n - ivec3(1));
+        const vec3 f = q - vec3(a);
+        auto at = [&](int x, int y, int z) {
+            return (*shadow_texels)[(std::size_t(z) * std::size_t(n.y) + std::size_t(y)) *
+                                        std::size_t(n.x) +
+                                    std::size_t(x)];
+        };
+        auto row = [&](int y, int z) { return mix(at(a.x, y, z), at(b.x, y, z), f.x); };
+        return mix(mix(row(a.y, a.z), row(b.y, a.z), f.y), mix(row(a.y, b.z), row(b.y, b.z), f.y),
+                   f.z);
+    }
+#include "shared/shadow_volume_sample_body.h"
 #include "shared/froxel_media_body.h"
 #include "shared/sky_pass_body.h"
 #include "shared/froxel_populate_body.h"

@@ -103,6 +103,9 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     cpu.froxel = fv.constants();
     ASSERT_LT(cpu.froxel.prev_camera_position.w, 0.5f) << "the first frame must not use history";
     cpu.sky = st.volumetrics->state().sky;
+    // The shadow volume is off here: its constants carry the height fog's closed form.
+    cpu.shadow_volume = st.volumetrics->state().shadow_volume->constants();
+    ASSERT_LT(cpu.shadow_volume.origin.w, 0.5f);
     for (const auto& v : scene.media.volumes) cpu.volumes.push_back(froxel::make_gpu_fog_volume(v));
     cpu.bins = froxel::bin_fog_volumes(cpu.volumes, cpu.froxel, st.camera.view_proj);
     ASSERT_EQ(cpu.froxel.bins.x, cpu.bins.bin_size);
