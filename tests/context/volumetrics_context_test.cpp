@@ -150,11 +150,16 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     // The demo scene: terrain, a house, height fog, a fog sphere, the atmosphere, a lamp.
     Scene scene = scene::default_scene();
     scene.quality = Quality::low;
+    // The fog volumes' shadows on the surfaces come with the froxel volume's media, which the
+    // bare host has not: the shadow volume is off in all three, so that the surfaces are lit
+    // alike (tests/shadow/ covers it).
     HostScene full(ctx(), scene, w, h);
+    full.set_volumetric_shadow(false);
     test::submit_and_wait([&](VkCommandBuffer cmd) { full.record_frame(cmd, 0, nullptr); });
     const io::ImageRGBA32F want = test::read_radiance(full);
 
     HostScene bare(ctx(), scene, w, h);
+    bare.set_volumetric_shadow(false);
     bare.set_sky_pass(false);
     bare.set_froxel_fog(false);
     test::submit_and_wait([&](VkCommandBuffer cmd) { bare.record_frame(cmd, 0, nullptr); });
@@ -185,6 +190,9 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     desc.depth_format = VK_FORMAT_D32_SFLOAT;
     desc.color_output = ColorOutput::separate;
     auto volumetrics = VolumetricsContext::create(desc);
+    VolumetricsOptions options;
+    options.volumetric_shadow = false;
+    volumetrics->set_options(options);
     VolumetricsFrame f;
     f.depth = &depth;
     f.color = &bare.color();
