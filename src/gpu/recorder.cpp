@@ -414,6 +414,28 @@ void Recorder::copy_buffer_to_image(Buffer& src, Image& dst) {
                            1, &region);
 }
 
+void Recorder::copy_buffer_to_image_regions(Buffer& src, Image& dst,
+                                            std::span<const ImageRegion> regions) {
+    if (regions.empty()) return;
+    use_buffer(src, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false);
+    use_image(dst, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, true,
+              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {0, 1});
+    flush_barriers();
+    std::vector<VkBufferImageCopy> copies;
+    copies.reserve(regions.size());
+    for (const ImageRegion& r : regions) {
+        VkBufferImageCopy c{};
+        c.bufferOffset = r.buffer_offset;
+        c.imageSubresource = {dst.aspect(), 0, 0, 1};
+        c.imageOffset = {std::int32_t(r.offset.x), std::int32_t(r.offset.y),
+                         std::int32_t(r.offset.z)};
+        c.imageExtent = {r.extent.x, r.extent.y, r.extent.z};
+        copies.push_back(c);
+    }
+    vkCmdCopyBufferToImage(cmd_, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           std::uint32_t(copies.size()), copies.data());
+}
+
 void Recorder::copy_image_to_buffer(Image& src, Buffer& dst) {
     use_image(src, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT, false,
               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, {0, 1});

@@ -90,6 +90,15 @@ public:
     void update_buffer(Buffer& buffer, const void* data, std::uint32_t bytes);
     void clear_image(Image& image, glm::vec4 value);
     void copy_buffer_to_image(Buffer& src, Image& dst);
+    // Copies several boxes of `src` into mip 0, layer 0 of `dst` in one command: each
+    // region's texels, tightly packed from its buffer offset (whole blocks for a
+    // block-compressed image), into the box at `offset` of size `extent`.
+    struct ImageRegion {
+        std::uint64_t buffer_offset = 0;
+        glm::uvec3 offset{0u}, extent{0u};
+    };
+    void copy_buffer_to_image_regions(Buffer& src, Image& dst,
+                                      std::span<const ImageRegion> regions);
     void copy_image_to_buffer(Image& src, Buffer& dst);
     void copy_buffer(Buffer& src, Buffer& dst, std::uint64_t bytes, std::uint64_t src_offset = 0,
                      std::uint64_t dst_offset = 0);
