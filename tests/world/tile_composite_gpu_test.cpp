@@ -1,0 +1,448 @@
+// The world volume's GPU tile update (world/tile_update_pass.h) against its CPU twin
+// (world/tile_composite_cpu.h): three instances of two baked models, overlapping, rotated and
+// scaled, with different materials, composited into every cell of a small world; the
+// staging volume before compression, the compressed blocks, the decoded tiles, and the
+// seams between neighbouring tiles.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <glm/gtc/packing.hpp>
+#include <gtest/gtest.h>
+
+#include "assets/block_encode.h"
+#include "shared/block_compression.h"
+#include "world/tile_composite_cpu.h"
+#include "world_gpu_rig.h"
+
+namespace brume {
+namespace {
+
+using namespace world;
+
+constexpr std::uint32_t T = shd::FOG_TILE_TEXELS;
+
+struct Scene {
+    test::TestModel sphere = test::bake_test_model(test::soft_sphere_recipe(30.0), 4.0, "sphere");
+    test::TestModel box = test::bake_test_model(test::carved_box_recipe(), 4.0, "box");
+    std::vector<const test::TestModel*> models{&sphere, &box};
+    std::vector<ModelRecord> records = test::model_records(models);
+    std::vector<InstanceRecord> instances{
+        test::place(0, {-30.0f, 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), 1.0f,
+                    test::material({0.9f, 0.8f, 0.7f}, 0.05f, 0)),
+        test::place(
+            1, {20.0f, 5.0f, -10.0f},
+            glm::angleAxis(0.52f, glm::vec3(0, 1, 0)) * glm::angleAxis(0.26f, glm::vec3(1, 0, 0)),
+            1.5f, test::material({0.3f, 0.5f, 0.9f}, 0.5f, 2)),
+        test::place(0, {40.0f, -20.0f, 30.0f},
+                    glm::angleAxis(1.1f, glm::normalize(glm::vec3(1, 1, 0))), 0.7f,
+                    test::material({1.0f, 1.0f, 1.0f}, 0.002f, 3)),
+    };
+    std::vector<std::uint16_t> indirection;
+    WorldFrameUpdate update;
+
+    // Every cell written into the slot of its index, with every instance listed.
+    explicit Scene(const WorldVolumeSettings& s) {
+        const std::uint32_t cells = s.cells.x * s.cells.y * s.cells.z;
+        for (std::uint32_t i = 0; i < cells; ++i) {
+            const glm::uvec3 c(i % s.cells.x, (i / s.cells.x) % s.cells.y,
+                               i / (s.cells.x * s.cells.y));
+            update.writes.push_back({c, std::uint16_t(i), {0, 1, 2}});
+            indirection.push_back(std::uint16_t(i));
+        }
+        update.models = records;
+        update.instances = instances;
+        update.loads = test::load_all(models);
+        update.indirection = indirection;
+        update.indirection_changed = true;
+    }
+
+    world::CompositeTile cpu(const shd::GpuWorldVolume& w, glm::uvec3 cell) const {
+        std::vector<const InstanceRecord*> inst;
+        std::vector<const voxel::FogModelField*> fields;
+        for (const InstanceRecord& r : instances) {
+            inst.push_back(&r);
+            fields.push_back(models[r.model]->field.get());
+        }
+        return world::composite_tile_cpu(w, cell, inst, fields);
+    }
+};
+
+class TileCompositeGpu : public test::GpuTest {
+protected:
+    // The staging volume of the last record, as floats: field (distance u, density u, k u),
+    // material (rgba).
+    void read_staging(test::WorldRig& rig, std::vector<glm::vec3>& field,
+                      std::vector<glm::vec4>& material) {
+        const auto* s = rig.pass.last_staging();
+        ASSERT_NE(s, nullptr);
+        const auto d = gpu::readback_image(ctx(), const_cast<gpu::Image&>(s->distance));
+        const auto r = gpu::readback_image(ctx(), const_cast<gpu::Image&>(s->density));
+        const auto m = gpu::readback_image(ctx(), const_cast<gpu::Image&>(s->material));
+        const std::size_t n = d.size() / 4;
+        field.resize(n);
+        material.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            float dist;
+            std::uint32_t rg;
+            std::memcpy(&dist, d.data() + 4 * i, 4);
+            std::memcpy(&rg, r.data() + 4 * i, 4);
+            const glm::vec2 dk = glm::unpackHalf2x16(rg);
+            field[i] = glm::vec3(dist, dk.x, dk.y);
+            for (int c = 0; c < 4; ++c)
+                material[i][c] = float(std::uint8_t(m[4 * i + std::size_t(c)])) / 255.0f;
+        }
+    }
+};
+
+// Texel (x, y, z) of slab w in a staging volume.
+std::size_t slab_at(std::uint32_t w, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+    return ((std::size_t(w) * T + z) * T + y) * T + x;
+}
+
+TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
+    test::WorldRig rig(ctx(), test::test_world_settings());
+    Scene scene(rig.atlas.settings());
+    rig.record(scene.update);
+    std::vector<glm::vec3> field;
+    std::vector<glm::vec4> material;
+    read_staging(rig, field, material);
+
+    // Thresholds, per texel:
+    //   distance u: 2e-5 (6e-4 m of +-16 m): both filter the same decoded BC1 texels (the
+    //     8-bit decoder is lavapipe's, bit-exact); what differs is float against double
+    //     filtering and the float transform's rounding at 100 m (1e-5 m), far below this.
+    //   density u: lavapipe's BC4 returns its 8-bit interpolants, FogModelField the
+    //     specification's real ones, 1.6 8-bit steps apart at most: per instance 1.6 / 255 of
+    //     its model's density scale, summed over the 3 instances, over WORLD_DENSITY_MAX; plus
+    //     the rg16f staging's rounding (2^-11 relative).
+    //   k u, albedo and noise: where both sides hold density above that disagreement, the
+    //     weights differ by it: k u by at most its relative size over the log range, the
+    //     albedo by as much (its values lie in [0, 1]), plus rgba8's 1/510 and rg16f's 2^-11;
+    //     the noise type exactly unless the two densest contributors are within it.
+    const float scale_sum = float(scene.sphere.file->header().density_scale * 2.0 +
+                                  scene.box.file->header().density_scale);
+    const float density_tol = 1.6f / 255.0f * scale_sum / shd::WORLD_DENSITY_MAX + 1e-3f;
+    double worst_distance = 0, worst_density = 0, worst_k = 0, worst_albedo = 0;
+    std::size_t compared_material = 0, noise_mismatch = 0;
+    const auto& w = rig.atlas.constants();
+    for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi) {
+        const world::CompositeTile cpu = scene.cpu(w, scene.update.writes[wi].cell);
+        for (std::uint32_t z = 0; z < T; ++z)
+            for (std::uint32_t y = 0; y < T; ++y)
+                for (std::uint32_t x = 0; x < T; ++x) {
+                    const std::size_t c = (std::size_t(z) * T + y) * T + x;
+                    const glm::vec3 g = field[slab_at(wi, x, y, z)];
+                    const glm::vec4 gm = material[slab_at(wi, x, y, z)];
+                    worst_distance =
+                        std::max(worst_distance, double(std::abs(g.x - cpu.field[c].x)));
+                    worst_density = std::max(worst_density, double(std::abs(g.y - cpu.field[c].y)));
+                    const float dens = std::min(g.y, cpu.field[c].y) * shd::WORLD_DENSITY_MAX;
+                    if (dens < 20.0f * density_tol * shd::WORLD_DENSITY_MAX) continue;
+                    ++compared_material;
+                    worst_k = std::max(worst_k, double(std::abs(g.z - cpu.field[c].z)));
+                    for (int ch = 0; ch < 3; ++ch)
+                        worst_albedo =
+                            std::max(worst_albedo, double(std::abs(gm[ch] - cpu.material[c][ch])));
+                    noise_mismatch += std::abs(gm.w - cpu.material[c].w) > 1.0f / 255.0f;
+                }
+    }
+    std::printf(
+        "staging vs CPU: distance u %.3g, density u %.3g (tol %.3g), k u %.3g, albedo %.3g "
+        "over %zu texels with density, noise mismatches %zu\n",
+        worst_distance, worst_density, density_tol, worst_k, worst_albedo, compared_material,
+        noise_mismatch);
+    EXPECT_LE(worst_distance, 2e-5);
+    EXPECT_LE(worst_density, density_tol);
+    // Where the density is at least 20 disagreements, the weights are within 1/20 relative:
+    // k's log code moves by at most ln(k ratio 250) / ln(4e4) / 20 = 0.026; albedo by 0.05.
+    EXPECT_LE(worst_k, 0.026 + 1e-3);
+    EXPECT_LE(worst_albedo, 0.05 + 1.0 / 510);
+    EXPECT_GT(compared_material, 1000u);  // the comparison saw the fog
+    EXPECT_LE(noise_mismatch, compared_material / 100);
+}
+
+TEST_F(TileCompositeGpu, BlocksAreTheCpuEncodersOfTheStaging) {
+    // Threshold: bit-exact. The GPU encoders run the CPU encoders' search
+    // (shared/block_compression.h) and are bit-identical to them on lavapipe
+    // (tests/compress); this checks the pass feeds them the staging volume and copies every
+    // write's blocks into its own slot of each layer.
+    if (ctx().info().name.find("llvmpipe") == std::string::npos)
+        GTEST_SKIP() << "bit-exactness is measured on lavapipe only";
+    test::WorldRig rig(ctx(), test::test_world_settings());
+    Scene scene(rig.atlas.settings());
+    rig.record(scene.update);
+    std::vector<glm::vec3> field;
+    std::vector<glm::vec4> material;
+    read_staging(rig, field, material);
+    const auto bc1 = rig.read_blocks(rig.atlas.distance_layer(), 8);
+    const auto bc5 = rig.read_blocks(rig.atlas.density_layer(), 16);
+    const auto bc3 = rig.read_blocks(rig.atlas.material_layer(), 16);
+    const glm::uvec3 tiles = rig.atlas.atlas_tiles();
+    const std::uint32_t bw = tiles.x * T / 4, bh = tiles.y * T / 4;
+    std::size_t mismatches = 0, bc5_differing = 0;
+    for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi) {
+        const glm::uvec3 origin =
+            shd::world_atlas_tile(scene.update.writes[wi].atlas_tile, tiles) * T;
+        for (std::uint32_t z = 0; z < T; ++z)
+            for (std::uint32_t by = 0; by < 4; ++by)
+                for (std::uint32_t bx = 0; bx < 4; ++bx) {
+                    float dist[16], red[16], green[16];
+                    std::uint8_t rgba[64];
+                    for (int i = 0; i < 16; ++i) {
+                        const std::size_t at = slab_at(wi, bx * 4 + std::uint32_t(i % 4),
+                                                       by * 4 + std::uint32_t(i / 4), z);
+                        dist[i] = field[at].x;
+                        red[i] = field[at].y;
+                        green[i] = field[at].z;
+                        for (int c = 0; c < 4; ++c)
+                            rgba[4 * i + c] = std::uint8_t(std::lround(material[at][c] * 255.0f));
+                    }
+                    const std::size_t k =
+                        (std::size_t(origin.z + z) * bh + origin.y / 4 + by) * bw + origin.x / 4 +
+                        bx;
+                    const bc::Block8 e1 = bc::encode_bc1_scalar(dist, bc::ScalarBound::at_most);
+                    const bc::Block16 e5 = bc::encode_bc5(red, green);
+                    const bc::Block16 e3 = bc::encode_bc3(rgba);
+                    const bool same1 = std::memcmp(e1.data(), bc1.data() + k * 8, 8) == 0;
+                    const bool same5 = std::memcmp(e5.data(), bc5.data() + k * 16, 16) == 0;
+                    const bool same3 = std::memcmp(e3.data(), bc3.data() + k * 16, 16) == 0;
+                    if (!same5 && same1 && same3) {
+                        // lavapipe's division is not always IEEE-exact, and the BC4 search's
+                        // least-squares step divides: a rare block settles elsewhere. Accepted
+                        // when its squared error is within 1% of the CPU block's (the rule
+                        // tests/compress applies to other drivers).
+                        bc::Block16 g5;
+                        std::memcpy(g5.data(), bc5.data() + k * 16, 16);
+                        float cr[16], cg[16], gr[16], gg[16];
+                        bc::decode_bc5(e5, cr, cg);
+                        bc::decode_bc5(g5, gr, gg);
+                        double ce = 0, ge = 0;
+                        for (int i = 0; i < 16; ++i) {
+                            ce += double(cr[i] - red[i]) * (cr[i] - red[i]) +
+                                  double(cg[i] - green[i]) * (cg[i] - green[i]);
+                            ge += double(gr[i] - red[i]) * (gr[i] - red[i]) +
+                                  double(gg[i] - green[i]) * (gg[i] - green[i]);
+                        }
+                        ++bc5_differing;
+                        EXPECT_LE(ge, 1.01 * ce + 1e-9)
+                            << "write " << wi << " block (" << bx << ", " << by << ", " << z << ")";
+                        continue;
+                    }
+                    if (!(same1 && same5 && same3) && mismatches++ < 5)
+                        ADD_FAILURE() << "write " << wi << " block (" << bx << ", " << by << ", "
+                                      << z << ") differs from the CPU encoders': bc1 " << same1
+                                      << " bc5 " << same5 << " bc3 " << same3;
+                }
+    }
+    std::printf(
+        "blocks: %zu differ from the CPU encoders' (BC1, BC3, or BC5 outside 1%% of "
+        "its error), %zu BC5 blocks differ within it, of %zu\n",
+        mismatches, bc5_differing, scene.update.writes.size() * 256);
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_LE(bc5_differing, scene.update.writes.size() * 256 / 100);  // rare: under 1%
+}
+
+TEST_F(TileCompositeGpu, DecodedTilesAreTheCpuCompositeWithinTheEncodingError) {
+    test::WorldRig rig(ctx(), test::test_world_settings());
+    Scene scene(rig.atlas.settings());
+    rig.record(scene.update);
+    const world::WorldLayers layers = rig.read_layers();
+    const glm::uvec3 tiles = rig.atlas.atlas_tiles();
+    const glm::uvec3 size = tiles * T;
+    const auto& w = rig.atlas.constants();
+    // The CPU pipeline: the CPU composite through the asset encoders, decoded the same way.
+    double gpu_err[3] = {0, 0, 0}, cpu_err[3] = {0, 0, 0}, overshoot = 0;
+    double gpu_sq[3] = {0, 0, 0}, cpu_sq[3] = {0, 0, 0};
+    std::size_t n = 0, n_k = 0;
+    for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi) {
+        const world::CompositeTile cpu = scene.cpu(w, scene.update.writes[wi].cell);
+        const glm::uvec3 origin =
+            shd::world_atlas_tile(scene.update.writes[wi].atlas_tile, tiles) * T;
+        for (std::uint32_t z = 0; z < T; ++z)
+            for (std::uint32_t by = 0; by < 4; ++by)
+                for (std::uint32_t bx = 0; bx < 4; ++bx) {
+                    float dist[16], red[16], green[16], d1[16], r5[16], g5[16];
+                    for (int i = 0; i < 16; ++i) {
+                        const std::size_t c =
+                            (std::size_t(z) * T + by * 4 + std::uint32_t(i / 4)) * T + bx * 4 +
+                            std::uint32_t(i % 4);
+                        dist[i] = cpu.field[c].x;
+                        red[i] = cpu.field[c].y;
+                        green[i] = cpu.field[c].z;
+                    }
+                    bc::decode_bc1_scalar(bc::encode_bc1_scalar(dist, bc::ScalarBound::at_most),
+                                          d1);
+                    const bc::Block16 b5 = bc::encode_bc5(red, green);
+                    std::uint8_t half[8];
+                    // lavapipe's 8-bit BC4 interpolants, as decode_world_layers reads the GPU's
+                    for (int h = 0; h < 2; ++h) {
+                        std::memcpy(half, b5.data() + 8 * h, 8);
+                        std::uint64_t bits = 0;
+                        for (int i = 0; i < 6; ++i) bits |= std::uint64_t(half[2 + i]) << (8 * i);
+                        for (int i = 0; i < 16; ++i) {
+                            const float v =
+                                float(shd::bc4_palette_u8(half[0], half[1],
+                                                          std::uint32_t((bits >> (3 * i)) & 7u))) /
+                                255.0f;
+                            (h == 0 ? r5 : g5)[i] = v;
+                        }
+                    }
+                    for (int i = 0; i < 16; ++i) {
+                        const std::size_t at = (std::size_t(origin.z + z) * size.y + origin.y +
+                                                by * 4 + std::uint32_t(i / 4)) *
+                                                   size.x +
+                                               origin.x + bx * 4 + std::uint32_t(i % 4);
+                        const double g[3] = {layers.distance[at], layers.density[at].x,
+                                             layers.density[at].y};
+                        const double c[3] = {dist[i], red[i], green[i]};
+                        const double e[3] = {d1[i], r5[i], g5[i]};
+                        overshoot = std::max(overshoot, g[0] - c[0]);
+                        for (int l = 0; l < 3; ++l) {
+                            // k where both sides hold density well above the staging's
+                            // disagreement (the first test's rule): elsewhere it is the nearest
+                            // instance's, and which one that is may differ
+                            if (l == 2 && red[i] < 0.17f) continue;
+                            gpu_err[l] = std::max(gpu_err[l], std::abs(g[l] - c[l]));
+                            cpu_err[l] = std::max(cpu_err[l], std::abs(e[l] - c[l]));
+                            gpu_sq[l] += (g[l] - c[l]) * (g[l] - c[l]);
+                            cpu_sq[l] += (e[l] - c[l]) * (e[l] - c[l]);
+                        }
+                        ++n;
+                        n_k += red[i] >= 0.17f;
+                    }
+                }
+    }
+    const char* names[3] = {"distance u", "density u", "k u"};
+    const double count[3] = {double(n), double(n), double(n_k)};
+    for (int l = 0; l < 3; ++l)
+        std::printf("%s: GPU max %.4g rms %.4g, CPU encoders max %.4g rms %.4g\n", names[l],
+                    gpu_err[l], std::sqrt(gpu_sq[l] / count[l]), cpu_err[l],
+                    std::sqrt(cpu_sq[l] / count[l]));
+    std::printf("distance overshoot (decoded - CPU composite, u): %.3g\n", overshoot);
+    // Thresholds: the GPU's compressed tiles are as good as the asset encoders applied to the
+    // CPU composite: the largest error within the CPU pipeline's own plus the staging's
+    // disagreement (the previous test's bounds: 2e-5 distance, 0.0126 density, 0.027 k),
+    // the RMS within 10% of it plus that disagreement. And the distance conservative: never
+    // above the CPU composite by more than the staging's 2e-5.
+    const double staging[3] = {2e-5, 0.0126, 0.027};
+    for (int l = 0; l < 3; ++l) {
+        EXPECT_LE(gpu_err[l], cpu_err[l] + staging[l]) << names[l];
+        EXPECT_LE(std::sqrt(gpu_sq[l] / count[l]),
+                  1.1 * std::sqrt(cpu_sq[l] / count[l]) + staging[l])
+            << names[l];
+    }
+    EXPECT_LE(overshoot, 2e-5);
+}
+
+TEST_F(TileCompositeGpu, TileBordersAreSeamless) {
+    test::WorldRig rig(ctx(), test::test_world_settings());
+    Scene scene(rig.atlas.settings());
+    rig.record(scene.update);
+    std::vector<glm::vec3> field;
+    std::vector<glm::vec4> material;
+    read_staging(rig, field, material);
+    const world::WorldLayers layers = rig.read_layers();
+    const glm::uvec3 tiles = rig.atlas.atlas_tiles();
+    const glm::uvec3 size = tiles * T;
+    const WorldVolumeSettings& s = rig.atlas.settings();
+    auto write_of = [&](glm::uvec3 c) { return (c.z * s.cells.y + c.y) * s.cells.x + c.x; };
+    auto atlas_at = [&](std::uint32_t slot, glm::uvec3 t) {
+        const glm::uvec3 a = shd::world_atlas_tile(slot, tiles) * T + t;
+        return (std::size_t(a.z) * size.y + a.y) * size.x + a.x;
+    };
+    // The shared plane of each pair of neighbours, in the staging volume (exact: both tiles
+    // composite the very same world positions) and decoded (exact across z faces, where the
+    // plane is the same 16 blocks in both tiles; across x and y faces the plane sits in
+    // different blocks, so the two decodings may differ by the two encodings' errors: at
+    // most the two encodings' largest errors, measured below).
+    std::size_t staging_diff = 0, z_diff = 0;
+    double xy_worst[3] = {0, 0, 0};
+    for (std::uint32_t i = 0; i < s.cells.x * s.cells.y * s.cells.z; ++i) {
+        const glm::uvec3 c(i % s.cells.x, (i / s.cells.x) % s.cells.y, i / (s.cells.x * s.cells.y));
+        for (int a = 0; a < 3; ++a) {
+            glm::uvec3 n = c;
+            n[a] += 1;
+            if (n[a] >= s.cells[a]) continue;
+            for (std::uint32_t v = 0; v < T; ++v)
+                for (std::uint32_t u = 0; u < T; ++u) {
+                    glm::uvec3 t0(u, v, 0), t1(u, v, 0);
+                    const int b = (a + 1) % 3, e = (a + 2) % 3;
+                    t0[a] = T - 1;
+                    t1[a] = 0;
+                    t0[b] = t1[b] = u;
+                    t0[e] = t1[e] = v;
+                    const std::uint32_t w0 = write_of(c), w1 = write_of(n);
+                    const std::size_t s0 = slab_at(w0, t0.x, t0.y, t0.z),
+                                      s1 = slab_at(w1, t1.x, t1.y, t1.z);
+                    staging_diff += field[s0] != field[s1] || material[s0] != material[s1];
+                    const std::size_t d0 = atlas_at(w0, t0), d1 = atlas_at(w1, t1);
+                    const double diff[3] = {std::abs(layers.distance[d0] - layers.distance[d1]),
+                                            std::abs(layers.density[d0].x - layers.density[d1].x),
+                                            std::abs(layers.density[d0].y - layers.density[d1].y)};
+                    if (a == 2) {
+                        z_diff += diff[0] != 0.0 || diff[1] != 0.0 || diff[2] != 0.0 ||
+                                  layers.material[d0] != layers.material[d1];
+                    } else {
+                        for (int l = 0; l < 3; ++l) xy_worst[l] = std::max(xy_worst[l], diff[l]);
+                    }
+                }
+        }
+    }
+    // The largest encoding error of each layer (decoded against the staging it encodes).
+    double encoding[3] = {0, 0, 0};
+    for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi)
+        for (std::uint32_t z = 0; z < T; ++z)
+            for (std::uint32_t y = 0; y < T; ++y)
+                for (std::uint32_t x = 0; x < T; ++x) {
+                    const glm::vec3 st = field[slab_at(wi, x, y, z)];
+                    const std::size_t d = atlas_at(wi, {x, y, z});
+                    encoding[0] =
+                        std::max(encoding[0], double(std::abs(layers.distance[d] - st.x)));
+                    encoding[1] =
+                        std::max(encoding[1], double(std::abs(layers.density[d].x - st.y)));
+                    encoding[2] =
+                        std::max(encoding[2], double(std::abs(layers.density[d].y - st.z)));
+                }
+    std::printf(
+        "seams: staging differences %zu, z-face decoded differences %zu, x/y-face worst "
+        "decoded step: distance u %.4g, density u %.4g, k u %.4g (encoding max %.4g, "
+        "%.4g, %.4g)\n",
+        staging_diff, z_diff, xy_worst[0], xy_worst[1], xy_worst[2], encoding[0], encoding[1],
+        encoding[2]);
+    EXPECT_EQ(staging_diff, 0u);
+    EXPECT_EQ(z_diff, 0u);
+    // x and y faces: at most the two sides' encoding errors (the shared plane's staging is
+    // identical), as for fog models (docs/fog_model_format.md, "Seams").
+    for (int l = 0; l < 3; ++l) EXPECT_LE(xy_worst[l], 2.0 * encoding[l] + 1e-6);
+
+    // The filtered field across a cell face: just inside each side of every face the
+    // sampling function gives values within the seam's step (a trilinear fetch at a shared
+    // plane reads only that plane), and the distance's change over 2 cm is at most 2 cm plus
+    // that step (a 1-Lipschitz field).
+    const std::vector<std::uint16_t> indirection = scene.indirection;
+    const world::WorldVolumeField volume(rig.atlas.constants(), indirection, layers);
+    const float range = rig.atlas.constants().encoding.x;
+    double worst_step = 0.0, worst_density_step = 0.0;
+    for (std::uint32_t cx = 1; cx < s.cells.x; ++cx)
+        for (float y = -50.0f; y <= 50.0f; y += 7.3f)
+            for (float z = -80.0f; z <= 80.0f; z += 9.1f) {
+                const float x = s.origin_m.x + float(cx) * s.cell_size_m;
+                const auto a = volume.sample({x - 0.01f, y, z}),
+                           b = volume.sample({x + 0.01f, y, z});
+                worst_step = std::max(worst_step, double(std::abs(a.distance - b.distance)));
+                worst_density_step =
+                    std::max(worst_density_step, double(std::abs(a.density - b.density)));
+            }
+    std::printf("filtered field across x faces: distance step %.4g m, density step %.4g\n",
+                worst_step, worst_density_step);
+    // Thresholds: 2 cm of a 1-Lipschitz distance plus the seam's step (in metres: u x 2 range);
+    // the density's seam step (u x WORLD_DENSITY_MAX) plus 2 cm of its largest gradient
+    // (0.9 over the 6 m falloff: 0.003).
+    EXPECT_LE(worst_step, 0.02 + 2.0 * encoding[0] * 2.0 * range);
+    EXPECT_LE(worst_density_step, 2.0 * encoding[1] * shd::WORLD_DENSITY_MAX + 0.003);
+}
+
+}  // namespace
+}  // namespace brume
