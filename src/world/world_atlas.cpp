@@ -193,6 +193,7 @@ ModelAtlasPlan WorldAtlas::plan(const WorldFrameUpdate& update,
     ModelAtlasPlan plan;
     std::vector<char> taken(slots_.size(), 0);  // slots placed or needed this frame
     std::vector<std::uint64_t> placed;          // keys loaded this frame
+    std::vector<std::uint64_t> hit_keys;        // keys loaded again while resident
     for (std::uint64_t key : needed)
         if (resident(key)) taken[slot_of_.at(key)] = 1;
     std::vector<std::uint32_t> free_slots, evictable;
@@ -226,8 +227,9 @@ ModelAtlasPlan WorldAtlas::plan(const WorldFrameUpdate& update,
             throw Error(fmt::format("world update: load {}: tile {} of model {}: no payload", i,
                                     load.tile, load.model));
         const std::uint64_t key = model_tile_key(load.model, load.tile);
-        if (resident(key)) {
+        if (resident(key)) {  // a hit: recently used from now
             ++plan.hits;
+            hit_keys.push_back(key);
             continue;
         }
         if (std::find(placed.begin(), placed.end(), key) != placed.end()) continue;
@@ -259,6 +261,7 @@ ModelAtlasPlan WorldAtlas::plan(const WorldFrameUpdate& update,
     }
     plan.touched = std::move(needed);
     plan.touched.insert(plan.touched.end(), placed.begin(), placed.end());
+    plan.touched.insert(plan.touched.end(), hit_keys.begin(), hit_keys.end());
     return plan;
 }
 

@@ -23,51 +23,7 @@ using namespace world;
 
 constexpr std::uint32_t T = shd::FOG_TILE_TEXELS;
 
-struct Scene {
-    test::TestModel sphere = test::bake_test_model(test::soft_sphere_recipe(30.0), 4.0, "sphere");
-    test::TestModel box = test::bake_test_model(test::carved_box_recipe(), 4.0, "box");
-    std::vector<const test::TestModel*> models{&sphere, &box};
-    std::vector<ModelRecord> records = test::model_records(models);
-    std::vector<InstanceRecord> instances{
-        test::place(0, {-30.0f, 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), 1.0f,
-                    test::material({0.9f, 0.8f, 0.7f}, 0.05f, 0)),
-        test::place(
-            1, {20.0f, 5.0f, -10.0f},
-            glm::angleAxis(0.52f, glm::vec3(0, 1, 0)) * glm::angleAxis(0.26f, glm::vec3(1, 0, 0)),
-            1.5f, test::material({0.3f, 0.5f, 0.9f}, 0.5f, 2)),
-        test::place(0, {40.0f, -20.0f, 30.0f},
-                    glm::angleAxis(1.1f, glm::normalize(glm::vec3(1, 1, 0))), 0.7f,
-                    test::material({1.0f, 1.0f, 1.0f}, 0.002f, 3)),
-    };
-    std::vector<std::uint16_t> indirection;
-    WorldFrameUpdate update;
-
-    // Every cell written into the slot of its index, with every instance listed.
-    explicit Scene(const WorldVolumeSettings& s) {
-        const std::uint32_t cells = s.cells.x * s.cells.y * s.cells.z;
-        for (std::uint32_t i = 0; i < cells; ++i) {
-            const glm::uvec3 c(i % s.cells.x, (i / s.cells.x) % s.cells.y,
-                               i / (s.cells.x * s.cells.y));
-            update.writes.push_back({c, std::uint16_t(i), {0, 1, 2}});
-            indirection.push_back(std::uint16_t(i));
-        }
-        update.models = records;
-        update.instances = instances;
-        update.loads = test::load_all(models);
-        update.indirection = indirection;
-        update.indirection_changed = true;
-    }
-
-    world::CompositeTile cpu(const shd::GpuWorldVolume& w, glm::uvec3 cell) const {
-        std::vector<const InstanceRecord*> inst;
-        std::vector<const voxel::FogModelField*> fields;
-        for (const InstanceRecord& r : instances) {
-            inst.push_back(&r);
-            fields.push_back(models[r.model]->field.get());
-        }
-        return world::composite_tile_cpu(w, cell, inst, fields);
-    }
-};
+using Scene = test::CompositeScene;
 
 class TileCompositeGpu : public test::GpuTest {
 protected:

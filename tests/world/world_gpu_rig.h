@@ -17,6 +17,7 @@
 #include "gpu/recorder.h"
 #include "support/gpu_fixture.h"
 #include "voxel/fog_model_field.h"
+#include "world/tile_composite_cpu.h"
 #include "world/tile_update_pass.h"
 #include "world/world_atlas.h"
 #include "world/world_volume_field.h"
@@ -159,5 +160,51 @@ inline std::vector<ModelTileLoad> load_all(const std::vector<const TestModel*>& 
                 loads.push_back({std::uint32_t(m), t, &models[m]->payloads[t]});
     return loads;
 }
+
+// Three instances of two models, overlapping, rotated and scaled, with different materials,
+// in every cell of the test world.
+struct CompositeScene {
+    TestModel sphere = bake_test_model(soft_sphere_recipe(30.0), 4.0, "sphere");
+    TestModel box = bake_test_model(carved_box_recipe(), 4.0, "box");
+    std::vector<const TestModel*> models{&sphere, &box};
+    std::vector<ModelRecord> records = model_records(models);
+    std::vector<InstanceRecord> instances{
+        place(0, {-30.0f, 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), 1.0f,
+              material({0.9f, 0.8f, 0.7f}, 0.05f, 0)),
+        place(1, {20.0f, 5.0f, -10.0f},
+              glm::angleAxis(0.52f, glm::vec3(0, 1, 0)) * glm::angleAxis(0.26f, glm::vec3(1, 0, 0)),
+              1.5f, material({0.3f, 0.5f, 0.9f}, 0.5f, 2)),
+        place(0, {40.0f, -20.0f, 30.0f}, glm::angleAxis(1.1f, glm::normalize(glm::vec3(1, 1, 0))),
+              0.7f, material({1.0f, 1.0f, 1.0f}, 0.002f, 3)),
+    };
+    std::vector<std::uint16_t> indirection;
+    WorldFrameUpdate update;
+
+    // Every cell written into the slot of its index, with every instance listed.
+    explicit CompositeScene(const WorldVolumeSettings& s) {
+        const std::uint32_t cells = s.cells.x * s.cells.y * s.cells.z;
+        for (std::uint32_t i = 0; i < cells; ++i) {
+            const glm::uvec3 c(i % s.cells.x, (i / s.cells.x) % s.cells.y,
+                               i / (s.cells.x * s.cells.y));
+            update.writes.push_back({c, std::uint16_t(i), {0, 1, 2}});
+            indirection.push_back(std::uint16_t(i));
+        }
+        update.models = records;
+        update.instances = instances;
+        update.loads = load_all(models);
+        update.indirection = indirection;
+        update.indirection_changed = true;
+    }
+
+    world::CompositeTile cpu(const shd::GpuWorldVolume& w, glm::uvec3 cell) const {
+        std::vector<const InstanceRecord*> inst;
+        std::vector<const voxel::FogModelField*> fields;
+        for (const InstanceRecord& r : instances) {
+            inst.push_back(&r);
+            fields.push_back(models[r.model]->field.get());
+        }
+        return world::composite_tile_cpu(w, cell, inst, fields);
+    }
+};
 
 }  // namespace brume::test
