@@ -303,5 +303,53 @@ TEST_F(WorldAtlasGpu, BadInputIsRefusedNamingItAndNothingIsRecorded) {
     EXPECT_NE(rig.pass.last_staging(), nullptr);
 }
 
+TEST_F(WorldAtlasGpu, MemoryStaysFlatOverManyFrames) {
+    // 160 frames of changing work through a ring of two: 1 to 6 writes, model tiles loaded
+    // and evicted from an atlas of 6 slots, the indirection changed every frame. Threshold:
+    // exact; every buffer settles at its largest frame's need (growth retires the old one
+    // through the ring), so after the first frames that saw the largest need the total of
+    // Context::memory_report() never moves.
+    test::WorldRig rig(ctx(), test::test_world_settings(), 6);
+    test::TestModel sphere = test::bake_test_model(test::soft_sphere_recipe(30.0), 4.0, "sphere");
+    const auto records = test::model_records({&sphere});
+    const auto tiles = compressed_tiles(sphere);
+    std::vector<InstanceRecord> instances{test::place(0, {-30.0f, 0.0f, 0.0f},
+                                                      glm::quat(1, 0, 0, 0), 1.0f,
+                                                      test::material(glm::vec3(0.9f), 0.05f, 1))};
+    const std::size_t cells = 4 * 2 * 3;
+    auto total = [&]() {
+        std::uint64_t t = 0;
+        for (const auto& r : ctx().memory_report()) t += r.bytes;
+        return t;
+    };
+    std::uint64_t settled = 0;
+    std::vector<std::uint16_t> ind(cells, indirection_empty);
+    for (std::uint32_t f = 0; f < 160; ++f) {
+        WorldFrameUpdate u;
+        u.models = records;
+        u.instances = instances;
+        // the cells of x = 0 (those the sphere at -30 m cannot reach need no tile): no model
+        // tile is needed, so any loads are free to rotate through the slots
+        const std::uint32_t n = 1 + f % 6;
+        for (std::uint32_t w = 0; w < n; ++w) {
+            const glm::uvec3 cell(3, w % 2, (w / 2) % 3);
+            u.writes.push_back({cell, std::uint16_t((f + w) % 24), {}});
+        }
+        for (std::uint32_t k = 0; k < 1 + f % 3; ++k) {
+            const std::uint64_t t = tiles[(f * 3 + k) % tiles.size()];
+            u.loads.push_back({0, t, &sphere.payloads[t]});
+        }
+        ind[f % cells] = std::uint16_t(f % 24);
+        u.indirection = ind;
+        u.indirection_changed = true;
+        rig.record(u);
+        if (f == 29) settled = total();
+        if (f > 29) {
+            ASSERT_EQ(total(), settled) << "frame " << f;
+        }
+    }
+    EXPECT_GT(rig.atlas.stats().evictions, 50u);  // the slots did rotate
+}
+
 }  // namespace
 }  // namespace brume
