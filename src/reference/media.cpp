@@ -388,7 +388,64 @@ double share_lookup(const std::vector<double>& table, double dir_y) {
 const Phase& phase_of(const Medium& m) {
     return std::visit([](const auto& v) -> const Phase& { return v.phase; }, m);
 }
+
+std::vector<double> share_table(const Phase& p) {
+    std::vector<double> t(k_share_entries);
+    for (int i = 0; i < k_share_entries; ++i)
+        t[i] = upper_hemisphere_share(p, -1.0 + 2.0 * i / (k_share_entries - 1));
+    return t;
+}
 }  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Voxel fog
+
+VoxelFog VoxelFog::from_field(std::shared_ptr<const world::WorldVolumeField> field, Phase phase) {
+    VoxelFog v;
+    v.phase = phase;
+    float density = 0.0f, k = 0.0f;
+    for (const glm::vec2& t : field->layers().density) {
+        density = std::max(density, t.x);
+        k = std::max(k, t.y);
+    }
+    v.max_extinction =
+        double(density) * shd::WORLD_DENSITY_MAX * double(shd::world_k_from_unorm(k));
+    v.field = std::move(field);
+    return v;
+}
+
+Interval VoxelFog::clip(const Ray& ray, double t0, double t1) const {
+    const shd::GpuWorldVolume& w = field->constants();
+    const glm::dvec3 lo(w.origin_cell),
+        hi = lo + glm::dvec3(glm::uvec3(w.cells)) * double(w.origin_cell.w);
+    for (int a = 0; a < 3; ++a) {
+        if (ray.d[a] == 0.0) {
+            if (ray.o[a] < lo[a] || ray.o[a] > hi[a]) return {};
+            continue;
+        }
+        const double ta = (lo[a] - ray.o[a]) / ray.d[a], tb = (hi[a] - ray.o[a]) / ray.d[a];
+        t0 = std::max(t0, std::min(ta, tb));
+        t1 = std::min(t1, std::max(ta, tb));
+    }
+    return {t0, t1};
+}
+
+double VoxelFog::optical_depth(const Ray& ray, double t0, double t1, int) const {
+    const Interval in = clip(ray, t0, t1);
+    return in.empty() ? 0.0 : field->optical_depth(ray.o, ray.d, in.t0, in.t1);
+}
+
+double VoxelFog::majorant(const Ray& ray, double t0, double t1, int) const {
+    return clip(ray, t0, t1).empty() ? 0.0 : max_extinction;
+}
+
+MediumPoint VoxelFog::at(const glm::dvec3& p, int c) const {
+    const shd::WorldFogSample s = field->sample(glm::vec3(p));
+    MediumPoint m;
+    m.sigma_s = double(s.albedo[c]) * double(s.extinction);
+    m.sigma_a = double(s.extinction) - m.sigma_s;
+    return m;
+}
 
 // ---------------------------------------------------------------------------------------
 // The set
@@ -462,15 +519,15 @@ MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
         const Phase& p = phase_of(m);
         const Phase& key = p;
         auto it = tables.find(key);
-        if (it == tables.end()) {
-            std::vector<double> t(k_share_entries);
-            for (int i = 0; i < k_share_entries; ++i)
-                t[i] = upper_hemisphere_share(p, -1.0 + 2.0 * i / (k_share_entries - 1));
-            it = tables.emplace(key, std::move(t)).first;
-        }
+        if (it == tables.end()) it = tables.emplace(key, share_table(p)).first;
         set.upper_share_.push_back(it->second);
     }
     return set;
+}
+
+void MediaSet::add(Medium medium) {
+    upper_share_.push_back(share_table(phase_of(medium)));
+    media_.push_back(std::move(medium));
 }
 
 double MediaSet::optical_depth(const Ray& ray, double t0, double t1, int c) const {
@@ -581,6 +638,12 @@ std::vector<Segment> MediaSet::segments(const Ray& ray, double t0, double t1, in
                 for (double t :
                      altitude_breaks(*l, ray, in.t0, in.t1, layer_step(*l), layer_ceiling(*l)))
                     cuts.push_back(t);
+        } else if (const auto* x = std::get_if<VoxelFog>(&m)) {
+            const Interval in = x->clip(ray, t0, t1);
+            if (!in.empty()) {
+                cuts.push_back(in.t0);
+                cuts.push_back(in.t1);
+            }
         } else {
             fog = std::get_if<HeightFog>(&m);
         }

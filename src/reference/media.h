@@ -6,6 +6,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <variant>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "brume/scene.h"
+#include "world/world_volume_field.h"
 
 namespace brume::reference {
 
@@ -114,7 +116,26 @@ struct AtmosphereLayer {
     double column(const Ray& ray, double t0, double t1) const;
 };
 
-using Medium = std::variant<HomogeneousVolume, HeightFog, AtmosphereLayer>;
+// Voxel fog: the world volume's field (talk: "Voxel Fog - World Volume") read through the one
+// sampling function over the decoded layers (world::WorldVolumeField), so that the reference
+// reads exactly what the GPU reads. Extinction is monochrome (sigma_t = density x k), split
+// by the scattering albedo per channel. Its optical depth is the field's: 4-point
+// Gauss-Legendre on the pieces between world lattice planes, halved until the 2- and 4-point
+// rules agree to 1e-6 (WorldVolumeField::optical_depth). Its majorant is the largest
+// density times the largest k any texel holds (filtering never exceeds them).
+struct VoxelFog {
+    std::shared_ptr<const world::WorldVolumeField> field;
+    Phase phase;
+    double max_extinction = 0.0;
+
+    static VoxelFog from_field(std::shared_ptr<const world::WorldVolumeField> field, Phase phase);
+    Interval clip(const Ray& ray, double t0, double t1) const;
+    double optical_depth(const Ray& ray, double t0, double t1, int c) const;
+    double majorant(const Ray& ray, double t0, double t1, int c) const;
+    MediumPoint at(const glm::dvec3& p, int c) const;
+};
+
+using Medium = std::variant<HomogeneousVolume, HeightFog, AtmosphereLayer, VoxelFog>;
 
 // Piece of a ray with one majorant (for delta and ratio tracking).
 struct Segment {
@@ -128,6 +149,8 @@ public:
     static MediaSet from_scene(const Scene& scene, double time_s = 0.0);
 
     bool empty() const { return media_.empty(); }
+    // Adds a medium that does not come from the scene file (the world volume's voxel fog).
+    void add(Medium medium);
     const std::vector<Medium>& media() const { return media_; }
 
     double optical_depth(const Ray& ray, double t0, double t1, int c) const;

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "reference/media.h"
 #include "world_gpu_rig.h"
 
 namespace brume {
@@ -174,6 +175,82 @@ TEST_F(WorldSampling, EmptyCellsAndOutsideHoldNoFogAndALowerBoundDistance) {
         world.field->sample(glm::vec3(std::numeric_limits<float>::quiet_NaN()));
     EXPECT_EQ(n.density, 0.0f);
     EXPECT_EQ(n.distance, 0.0f);
+}
+
+TEST_F(WorldSampling, MarchedOpticalDepthMatchesTheReferenceMedium) {
+    // The reference renderer's voxel fog medium over the decoded layers against the GPU's
+    // sampler marched finely (the probe's mode 1: N midpoint samples per ray), along random
+    // rays through the world (fog, empty cells, the outside).
+    SampledWorld world(ctx());
+    const auto field = std::shared_ptr<const WorldVolumeField>(std::move(world.field));
+    const reference::VoxelFog fog = reference::VoxelFog::from_field(field, {});
+    const WorldVolumeSettings& s = world.rig.atlas.settings();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    const glm::vec3 lo = s.origin_m, size = glm::vec3(s.cells) * s.cell_size_m;
+    constexpr std::uint32_t rays = 64, steps = 2048;
+    std::vector<glm::vec4> ends;
+    for (std::uint32_t i = 0; i < rays; ++i) {
+        const glm::vec3 a = lo + (glm::vec3(u01(rng), u01(rng), u01(rng)) * 1.1f - 0.05f) * size;
+        const glm::vec3 b = lo + (glm::vec3(u01(rng), u01(rng), u01(rng)) * 1.1f - 0.05f) * size;
+        ends.push_back(glm::vec4(a, 0.0f));
+        ends.push_back(glm::vec4(b, float(steps)));
+    }
+    const auto gpu = probe(world.rig, ends, 1, rays);
+    const float quantum = 3.0f * std::ldexp(1.0f, -int(sub_texel_bits()));
+    const double log_range = std::log(shd::WORLD_K_MAX / shd::WORLD_K_MIN);
+    // The C++ midpoint sum at n steps (the GPU's sample points), with the bound of its
+    // difference from the GPU's: per sample, the filter's tolerance of the sampling test
+    // carried to sigma_t = density x k (d sigma <= d rho k + rho d k + d rho d k).
+    auto march = [&](glm::vec3 a, glm::vec3 b, std::uint32_t n, double* filter_bound) {
+        const double dt = double(glm::length(b - a)) / n;
+        double tau = 0.0, bound = 0.0;
+        for (std::uint32_t k = 0; k < n; ++k) {
+            WorldVolumeField::Footprint fp;
+            const glm::vec3 p = glm::mix(a, b, (float(k) + 0.5f) / float(n));
+            const shd::WorldFogSample c = field->sample(p, fp);
+            tau += double(c.extinction) * dt;
+            if (!fp.filtered) continue;
+            const glm::vec4 spread = fp.field_hi - fp.field_lo;
+            const double drho = (quantum * spread.y + 1.0 / 255.0) * shd::WORLD_DENSITY_MAX;
+            const double kk = c.density > 0.0f ? c.extinction / c.density : 0.0;
+            const double dk = kk * (std::exp(log_range * (quantum * spread.z + 1.0 / 255.0)) - 1.0);
+            bound += (drho * kk + c.density * dk + drho * dk) * dt;
+        }
+        if (filter_bound != nullptr) *filter_bound = bound;
+        return tau;
+    };
+    double worst_ratio = 0.0, largest_tau = 0.0, worst_relative = 0.0;
+    std::size_t with_fog = 0;
+    for (std::uint32_t i = 0; i < rays; ++i) {
+        const glm::vec3 a(ends[2 * i]), b(ends[2 * i + 1]);
+        const glm::dvec3 o(a), d = glm::normalize(glm::dvec3(b) - glm::dvec3(a));
+        const double len = glm::length(glm::dvec3(b) - glm::dvec3(a));
+        double quad_error = 0.0, filter_bound = 0.0;
+        const double ref = field->optical_depth(o, d, 0.0, len, &quad_error);
+        EXPECT_NEAR(fog.optical_depth({o, d}, 0.0, len, 0), ref, 1e-12 * (1.0 + ref));
+        const double m_n = march(a, b, steps, &filter_bound);
+        const double m_2n = march(a, b, 2 * steps, nullptr);
+        // Thresholds, summed: the filter's bound (above); the midpoint rule's error, taken as
+        // twice its Richardson estimate |M_N - M_2N| (the rule is second order between the
+        // lattice planes' kinks); the reference quadrature's estimate; the GPU's float sum
+        // over N steps (2e-4 relative); 1e-7 for rays through no fog.
+        const double bound =
+            filter_bound + 2.0 * std::abs(m_n - m_2n) + quad_error + 2e-4 * ref + 1e-7;
+        const double diff = std::abs(double(gpu[2 * i].x) - ref);
+        worst_ratio = std::max(worst_ratio, diff / bound);
+        if (ref > 1e-3) worst_relative = std::max(worst_relative, diff / ref);
+        largest_tau = std::max(largest_tau, ref);
+        with_fog += ref > 1e-3;
+        EXPECT_LE(diff, bound) << "ray " << i << ": gpu " << gpu[2 * i].x << " reference " << ref
+                               << " (filter bound " << filter_bound << ", midpoint "
+                               << std::abs(m_n - m_2n) << ")";
+    }
+    std::printf(
+        "%zu of %u rays through fog (largest optical depth %.3g); worst difference / "
+        "bound %.3g\n",
+        with_fog, rays, largest_tau, worst_ratio);
+    EXPECT_GT(with_fog, rays / 4);
 }
 
 }  // namespace
