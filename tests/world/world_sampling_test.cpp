@@ -248,8 +248,8 @@ TEST_F(WorldSampling, MarchedOpticalDepthMatchesTheReferenceMedium) {
     }
     std::printf(
         "%zu of %u rays through fog (largest optical depth %.3g); worst difference / "
-        "bound %.3g\n",
-        with_fog, rays, largest_tau, worst_ratio);
+        "bound %.3g, largest relative difference %.3g\n",
+        with_fog, rays, largest_tau, worst_ratio, worst_relative);
     EXPECT_GT(with_fog, rays / 4);
 }
 
