@@ -239,7 +239,9 @@ TEST_F(WorldSampling, MarchedOpticalDepthMatchesTheReferenceMedium) {
             filter_bound + 2.0 * std::abs(m_n - m_2n) + quad_error + 2e-4 * ref + 1e-7;
         const double diff = std::abs(double(gpu[2 * i].x) - ref);
         worst_ratio = std::max(worst_ratio, diff / bound);
-        if (ref > 1e-3) worst_relative = std::max(worst_relative, diff / ref);
+        // relative where the fog is substantial: on thin fog lavapipe's 8-bit blend of BC texels
+        // rounds a density below one step (0.008) to 0 where the C++ filter keeps it
+        if (ref > 0.1) worst_relative = std::max(worst_relative, diff / ref);
         largest_tau = std::max(largest_tau, ref);
         with_fog += ref > 1e-3;
         EXPECT_LE(diff, bound) << "ray " << i << ": gpu " << gpu[2 * i].x << " reference " << ref
@@ -248,7 +250,7 @@ TEST_F(WorldSampling, MarchedOpticalDepthMatchesTheReferenceMedium) {
     }
     std::printf(
         "%zu of %u rays through fog (largest optical depth %.3g); worst difference / "
-        "bound %.3g, largest relative difference %.3g\n",
+        "bound %.3g, largest relative difference where tau > 0.1: %.3g\n",
         with_fog, rays, largest_tau, worst_ratio, worst_relative);
     EXPECT_GT(with_fog, rays / 4);
 }
