@@ -25,3 +25,8 @@ target_include_directories(brume_soak PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJEC
 add_executable(brume_bc_bench bc_bench.cpp)
 target_link_libraries(brume_bc_bench PRIVATE brume_assets brume_voxel brume_warnings benchmark::benchmark)
 target_include_directories(brume_bc_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+# The world volume's GPU side (bench/world_gpu_bench.cpp): tile composite and runtime
+# compression per frame and per tile, and the layers' memory per voxel.
+add_executable(brume_world_gpu_bench world_gpu_bench.cpp)
+target_link_libraries(brume_world_gpu_bench PRIVATE brume brume_warnings fmt::fmt)
+target_include_directories(brume_world_gpu_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
