@@ -163,11 +163,10 @@ int main(int argc, char** argv) {
             double(atlas.layer_bytes()) / effective);
         const double cells = double(settings.cells.x) * settings.cells.y * settings.cells.z;
         std::printf(
-            "indirection: %.1f KiB for %.0f cells (%.0f B per cell, %.2e B per voxel of "
-            "the %.0f m grid)\n",
-            double(atlas.indirection_bytes()) / 1024.0, cells,
-            double(atlas.indirection_bytes()) / cells,
-            double(atlas.indirection_bytes()) / (cells * 3375.0), settings.cell_size_m);
+            "indirection: %.0f cells x 2 B = %.1f KiB of texels (%.2e B per voxel of the "
+            "%.0f m grid); its allocation %.1f KiB\n",
+            cells, cells * 2.0 / 1024.0, 2.0 / 3375.0, settings.cell_size_m,
+            double(atlas.indirection_bytes()) / 1024.0);
         std::uint64_t model_atlas = atlas.model_distance().bytes() + atlas.model_density().bytes();
         std::printf("fog model atlas: %.1f MiB for %u slots (BC1 + BC4: 1 B per texel)\n",
                     double(model_atlas) / (1 << 20), atlas.model_atlas_capacity());
