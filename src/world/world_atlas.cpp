@@ -345,18 +345,20 @@ void WorldAtlas::record(gpu::Recorder& rec, const WorldFrameUpdate& update,
             Slot& slot = slots_[p.slot];
             if (slot.used) {  // the least recently used tile gives way
                 const ModelState* old = model_state(std::uint32_t(slot.key >> 40));
-                if (old != nullptr)
-                    table_[old->table_offset + (slot.key & ((1ull << 40) - 1))].x =
-                        shd::WORLD_MODEL_TILE_ABSENT;
+                if (old != nullptr) {
+                    const std::uint64_t entry = old->table_offset + (slot.key & ((1ull << 40) - 1));
+                    table_[entry].x = shd::WORLD_MODEL_TILE_ABSENT;
+                    dirty_entries_.push_back(entry);
+                }
                 slot_of_.erase(slot.key);
                 ++stats_.evictions;
             }
             const std::uint64_t key = model_tile_key(load.model, load.tile);
             slot = {key, true, frame};
             slot_of_[key] = p.slot;
-            table_[models_[load.model].table_offset + load.tile] =
-                glm::uvec4(shd::WORLD_MODEL_TILE_RESIDENT, p.slot, 0u, 0u);
-            tables_dirty_ = true;
+            const std::uint64_t entry = models_[load.model].table_offset + load.tile;
+            table_[entry] = glm::uvec4(shd::WORLD_MODEL_TILE_RESIDENT, p.slot, 0u, 0u);
+            dirty_entries_.push_back(entry);
             ring_.upload(rec, model_upload_, load.payload->distance.data(), layer8_bytes,
                          j * layer8_bytes);
             ring_.upload(rec, model_upload_, load.payload->density.data(), layer8_bytes,
@@ -387,7 +389,13 @@ void WorldAtlas::record(gpu::Recorder& rec, const WorldFrameUpdate& update,
         ring_.upload(rec, model_buffer_, model_records_.data(),
                      model_records_.size() * sizeof(shd::GpuWorldModel));
         tables_dirty_ = false;
+    } else {
+        // Only the entries this frame's loads and evictions changed: a few copies of 16
+        // bytes, not the whole table (up to 16 MiB for a model of 2^20 tiles).
+        for (std::uint64_t entry : dirty_entries_)
+            ring_.upload(rec, table_buffer_, &table_[entry], 16, entry * 16);
     }
+    dirty_entries_.clear();
 
     if (update.indirection_changed) {
         ring_.upload(rec, indirection_upload_, update.indirection.data(),

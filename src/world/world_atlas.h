@@ -135,7 +135,8 @@ private:
     std::vector<ModelState> models_;  // by ModelRecord::index
     std::vector<glm::uvec4> table_;   // the tile table as uploaded
     std::vector<shd::GpuWorldModel> model_records_;
-    bool tables_dirty_ = true;
+    bool tables_dirty_ = true;                  // the whole table and the records to upload
+    std::vector<std::uint64_t> dirty_entries_;  // else only these entries
     std::vector<Slot> slots_;
     std::unordered_map<std::uint64_t, std::uint32_t> slot_of_;
     ModelAtlasStats stats_;
