@@ -303,6 +303,43 @@ TEST_F(WorldAtlasGpu, BadInputIsRefusedNamingItAndNothingIsRecorded) {
     EXPECT_NE(rig.pass.last_staging(), nullptr);
 }
 
+TEST_F(WorldAtlasGpu, AModelReplacedUnderItsIndexKeepsNoneOfTheOldTiles) {
+    // The CPU side may reuse a model index for another model once no instance uses the old
+    // one: its slots are freed, and the tables are the new model's. Threshold: exact.
+    test::WorldRig rig(ctx(), test::test_world_settings(), 8);
+    test::TestModel sphere = test::bake_test_model(test::soft_sphere_recipe(30.0), 4.0, "sphere");
+    test::TestModel box = test::bake_test_model(test::carved_box_recipe(), 4.0, "box");
+    WorldFrameUpdate u;
+    auto records = test::model_records({&sphere});
+    u.models = records;
+    u.loads = test::load_all({&sphere});
+    const std::size_t sphere_loads = std::min<std::size_t>(u.loads.size(), 8);
+    u.loads.resize(sphere_loads);
+    atlas_frame(rig, u, {});
+    EXPECT_EQ(rig.atlas.stats().resident, sphere_loads);
+    // Index 0 is now the box; nothing of the sphere may be read as the box's.
+    auto box_records = test::model_records({&box});
+    u.models = box_records;
+    u.loads.clear();
+    atlas_frame(rig, u, {});
+    EXPECT_EQ(rig.atlas.stats().resident, 0u);
+    const auto table = read_table(rig);
+    ASSERT_GE(table.size(), box.file->tiles().size());
+    for (std::size_t t = 0; t < box.file->tiles().size(); ++t) {
+        const voxel::TileEntry& e = box.file->tiles()[t];
+        const std::uint32_t expected =
+            e.kind == voxel::TileKind::compressed ? shd::WORLD_MODEL_TILE_ABSENT
+            : e.kind == voxel::TileKind::uniform  ? shd::WORLD_MODEL_TILE_UNIFORM
+                                                  : shd::WORLD_MODEL_TILE_EMPTY;
+        EXPECT_EQ(table[t].x, expected) << "tile " << t;
+    }
+    // And the box's tiles load into the freed slots.
+    u.loads = test::load_all({&box});
+    atlas_frame(rig, u, {});
+    EXPECT_EQ(rig.atlas.stats().resident, u.loads.size());
+    EXPECT_EQ(rig.atlas.stats().evictions, 0u);
+}
+
 TEST_F(WorldAtlasGpu, MemoryStaysFlatOverManyFrames) {
     // 160 frames of changing work through a ring of two: 1 to 6 writes, model tiles loaded
     // and evicted from an atlas of 6 slots, the indirection changed every frame. Threshold:
