@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <random>
 
 #include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
@@ -380,19 +381,35 @@ TEST_F(TileCompositeGpu, TileBordersAreSeamless) {
     const std::vector<std::uint16_t> indirection = scene.indirection;
     const world::WorldVolumeField volume(rig.atlas.constants(), indirection, layers);
     const float range = rig.atlas.constants().encoding.x;
-    double worst_step = 0.0, worst_density_step = 0.0;
-    for (std::uint32_t cx = 1; cx < s.cells.x; ++cx)
-        for (float y = -50.0f; y <= 50.0f; y += 7.3f)
-            for (float z = -80.0f; z <= 80.0f; z += 9.1f) {
-                const float x = s.origin_m.x + float(cx) * s.cell_size_m;
-                const auto a = volume.sample({x - 0.01f, y, z}),
-                           b = volume.sample({x + 0.01f, y, z});
-                worst_step = std::max(worst_step, double(std::abs(a.distance - b.distance)));
+    double worst_step = 0.0, worst_density_step = 0.0, z_step = 0.0;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    for (int a = 0; a < 3; ++a)
+        for (std::uint32_t c = 1; c < s.cells[a]; ++c)
+            for (int k = 0; k < 200; ++k) {
+                glm::vec3 p = s.origin_m + glm::vec3(u01(rng), u01(rng), u01(rng)) *
+                                               glm::vec3(s.cells) * s.cell_size_m;
+                p[a] = s.origin_m[a] + float(c) * s.cell_size_m;
+                glm::vec3 lo = p, hi = p;
+                lo[a] -= 0.01f;
+                hi[a] += 0.01f;
+                const auto sa = volume.sample(lo), sb = volume.sample(hi);
+                const double step = std::abs(sa.distance - sb.distance);
+                if (a == 2) z_step = std::max(z_step, step);
+                worst_step = std::max(worst_step, step);
                 worst_density_step =
-                    std::max(worst_density_step, double(std::abs(a.density - b.density)));
+                    std::max(worst_density_step, double(std::abs(sa.density - sb.density)));
             }
-    std::printf("filtered field across x faces: distance step %.4g m, density step %.4g\n",
-                worst_step, worst_density_step);
+    std::printf(
+        "filtered field across cell faces: distance step %.4g m (z faces %.4g m), "
+        "density step %.4g\n",
+        worst_step, z_step, worst_density_step);
+    // z faces: the plane decodes identically on both sides, so the field is continuous there
+    // and only its change over the 2 cm remains: neighbouring decoded texels differ by at
+    // most a voxel (1-Lipschitz) plus both sides' encoding errors, so its slope is at most
+    // 1 + 2 x (encoding error in metres) / voxel.
+    const float voxel = rig.atlas.constants().encoding.y;
+    EXPECT_LE(z_step, 0.02 * (1.0 + 2.0 * encoding[0] * 2.0 * range / voxel) + 1e-4);
     // Thresholds: 2 cm of a 1-Lipschitz distance plus the seam's step (in metres: u x 2 range);
     // the density's seam step (u x WORLD_DENSITY_MAX) plus 2 cm of its largest gradient
     // (0.9 over the 6 m falloff: 0.003).
