@@ -1,5 +1,5 @@
 // The world volume's GPU tile update (world/tile_update_pass.h) against its CPU twin
-// (world/tile_composite_cpu.h): three instances of two baked models, overlapping, rotated and
+// (world/tile_composite_cpu.h): five instances of four baked models, overlapping, rotated and
 // scaled, with different materials, composited into every cell of a small world; the
 // staging volume before compression, the compressed blocks, the decoded tiles, and the
 // seams between neighbouring tiles.
@@ -72,14 +72,15 @@ TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
     //     filtering and the float transform's rounding at 100 m (1e-5 m), far below this.
     //   density u: lavapipe's BC4 returns its 8-bit interpolants, FogModelField the
     //     specification's real ones, 1.6 8-bit steps apart at most: per instance 1.6 / 255 of
-    //     its model's density scale, summed over the 3 instances, over WORLD_DENSITY_MAX; plus
+    //     its model's density scale, summed over the instances, over WORLD_DENSITY_MAX; plus
     //     the rg16f staging's rounding (2^-11 relative).
     //   k u, albedo and noise: where both sides hold density above that disagreement, the
     //     weights differ by it: k u by at most its relative size over the log range, the
     //     albedo by as much (its values lie in [0, 1]), plus rgba8's 1/510 and rg16f's 2^-11;
     //     the noise type exactly unless the two densest contributors are within it.
-    const float scale_sum = float(scene.sphere.file->header().density_scale * 2.0 +
-                                  scene.box.file->header().density_scale);
+    float scale_sum = 0.0f;
+    for (const InstanceRecord& r : scene.instances)
+        scale_sum += float(scene.models[r.model]->file->header().density_scale);
     const float density_tol = 1.6f / 255.0f * scale_sum / shd::WORLD_DENSITY_MAX + 1e-3f;
     double worst_distance = 0, worst_density = 0, worst_k = 0, worst_albedo = 0;
     std::size_t compared_material = 0, noise_mismatch = 0;

@@ -64,6 +64,18 @@ inline std::string carved_box_recipe() {
            "\"op\": \"subtract\", \"blend\": 3}]}";
 }
 
+// A box larger than two tiles (its middle tile is uniform) and two spheres far apart (the
+// tile between them is empty): the tile kinds the composite reads without the atlas.
+inline std::string big_box_recipe() {
+    return "{\"version\": 1, \"sample_spacing\": 2, \"density\": 0.7, \"falloff\": 3, "
+           "\"shapes\": [{\"type\": \"box\", \"center\": [0, 0, 0], \"half_size\": [75, 75, 75]}]}";
+}
+inline std::string twin_spheres_recipe() {
+    return "{\"version\": 1, \"sample_spacing\": 1, \"density\": 0.8, \"falloff\": 4, "
+           "\"shapes\": [{\"type\": \"sphere\", \"center\": [-100, 0, 0], \"radius\": 25}, "
+           "{\"type\": \"sphere\", \"center\": [100, 0, 0], \"radius\": 25}]}";
+}
+
 inline InstanceRecord place(std::uint32_t model, glm::vec3 position, glm::quat rotation,
                             float scale, FogMaterial material) {
     InstanceRecord r;
@@ -161,12 +173,15 @@ inline std::vector<ModelTileLoad> load_all(const std::vector<const TestModel*>& 
     return loads;
 }
 
-// Three instances of two models, overlapping, rotated and scaled, with different materials,
+// Five instances of four models (their tiles compressed, uniform and empty), overlapping,
+// rotated and scaled, with different materials,
 // in every cell of the test world.
 struct CompositeScene {
     TestModel sphere = bake_test_model(soft_sphere_recipe(30.0), 4.0, "sphere");
     TestModel box = bake_test_model(carved_box_recipe(), 4.0, "box");
-    std::vector<const TestModel*> models{&sphere, &box};
+    TestModel big_box = bake_test_model(big_box_recipe(), 4.0, "big box");
+    TestModel twins = bake_test_model(twin_spheres_recipe(), 4.0, "twin spheres");
+    std::vector<const TestModel*> models{&sphere, &box, &big_box, &twins};
     std::vector<ModelRecord> records = model_records(models);
     std::vector<InstanceRecord> instances{
         place(0, {-30.0f, 0.0f, 0.0f}, glm::quat(1, 0, 0, 0), 1.0f,
@@ -176,6 +191,10 @@ struct CompositeScene {
               1.5f, material({0.3f, 0.5f, 0.9f}, 0.5f, 2)),
         place(0, {40.0f, -20.0f, 30.0f}, glm::angleAxis(1.1f, glm::normalize(glm::vec3(1, 1, 0))),
               0.7f, material({1.0f, 1.0f, 1.0f}, 0.002f, 3)),
+        place(2, {70.0f, 10.0f, 40.0f}, glm::angleAxis(0.4f, glm::vec3(0, 0, 1)), 0.6f,
+              material({0.6f, 0.6f, 0.4f}, 0.01f, 1)),
+        place(3, {-20.0f, 20.0f, -40.0f}, glm::angleAxis(0.8f, glm::vec3(0, 1, 0)), 0.5f,
+              material({0.95f, 0.9f, 0.95f}, 0.1f, 0)),
     };
     std::vector<std::uint16_t> indirection;
     WorldFrameUpdate update;
@@ -186,7 +205,7 @@ struct CompositeScene {
         for (std::uint32_t i = 0; i < cells; ++i) {
             const glm::uvec3 c(i % s.cells.x, (i / s.cells.x) % s.cells.y,
                                i / (s.cells.x * s.cells.y));
-            update.writes.push_back({c, std::uint16_t(i), {0, 1, 2}});
+            update.writes.push_back({c, std::uint16_t(i), {0, 1, 2, 3, 4}});
             indirection.push_back(std::uint16_t(i));
         }
         update.models = records;
