@@ -114,14 +114,6 @@ TileUpdatePass::TileUpdatePass(gpu::Context& context, core::FrameRing& ring, Wor
                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 }
 
-void TileUpdatePass::grow(gpu::Buffer& buffer, std::uint64_t bytes, const char* name) {
-    if (buffer && buffer.size() >= bytes) return;
-    const std::uint64_t size = std::max<std::uint64_t>(std::max<std::uint64_t>(bytes, 256),
-                                                       buffer ? 2 * buffer.size() : 0);
-    ring_.retire(std::move(buffer));  // a frame in flight may still read it
-    buffer = gpu::Buffer::create(context_, name, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-}
-
 TileUpdatePass::Staging& TileUpdatePass::staging_for(std::uint32_t writes) {
     std::uint32_t level = 0;
     while ((1u << level) < writes) ++level;
@@ -216,10 +208,12 @@ void TileUpdatePass::record(gpu::Recorder& rec, const WorldFrameUpdate& update) 
         }
         writes.push_back(g);
     }
-    grow(list_buffer_, std::max<std::uint64_t>(list.size(), 1) * 4, "world tile instance list");
-    grow(instance_buffer_,
-         std::max<std::uint64_t>(instances.size(), 1) * sizeof(shd::GpuWorldInstance),
-         "world instances");
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    grow_buffer(context_, ring_, list_buffer_, std::max<std::uint64_t>(list.size(), 1) * 4,
+                "world tile instance list", storage);
+    grow_buffer(context_, ring_, instance_buffer_,
+                std::max<std::uint64_t>(instances.size(), 1) * sizeof(shd::GpuWorldInstance),
+                "world instances", storage);
     ring_.upload(rec, write_buffer_, writes.data(), writes.size() * sizeof(shd::GpuTileWrite));
     ring_.upload(rec, list_buffer_, list.data(), list.size() * 4);
     ring_.upload(rec, instance_buffer_, instances.data(),

@@ -72,7 +72,6 @@ public:
 
 private:
     Staging& staging_for(std::uint32_t writes);
-    void grow(gpu::Buffer& buffer, std::uint64_t bytes, const char* name);
 
     gpu::Context& context_;
     core::FrameRing& ring_;

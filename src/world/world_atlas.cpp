@@ -265,13 +265,13 @@ ModelAtlasPlan WorldAtlas::plan(const WorldFrameUpdate& update,
     return plan;
 }
 
-void WorldAtlas::grow(gpu::Buffer& buffer, std::uint64_t bytes, const char* name,
-                      VkBufferUsageFlags usage) {
+void grow_buffer(gpu::Context& context, core::FrameRing& ring, gpu::Buffer& buffer,
+                 std::uint64_t bytes, const char* name, VkBufferUsageFlags usage) {
     if (buffer && buffer.size() >= bytes) return;
     const std::uint64_t size = std::max<std::uint64_t>(std::max<std::uint64_t>(bytes, 256),
                                                        buffer ? 2 * buffer.size() : 0);
-    ring_.retire(std::move(buffer));  // a frame in flight may still read it
-    buffer = gpu::Buffer::create(context_, name, size, usage);
+    ring.retire(std::move(buffer));  // a frame in flight may still read it
+    buffer = gpu::Buffer::create(context, name, size, usage);
 }
 
 void WorldAtlas::rebuild_tables(std::span<const ModelRecord> models) {
@@ -337,7 +337,8 @@ void WorldAtlas::record(gpu::Recorder& rec, const WorldFrameUpdate& update,
     // density layers), then one copy per layer into the slots.
     if (!plan.placements.empty()) {
         const std::uint64_t n = plan.placements.size();
-        grow(model_upload_, 2 * n * layer8_bytes, "fog model atlas upload", 0);
+        grow_buffer(context_, ring_, model_upload_, 2 * n * layer8_bytes, "fog model atlas upload",
+                    0);
         std::vector<gpu::Recorder::ImageRegion> distance_regions, density_regions;
         for (std::size_t j = 0; j < plan.placements.size(); ++j) {
             const auto& p = plan.placements[j];
@@ -380,12 +381,13 @@ void WorldAtlas::record(gpu::Recorder& rec, const WorldFrameUpdate& update,
 
     if (tables_dirty_) {
         const std::uint64_t table_bytes = std::max<std::uint64_t>(table_.size(), 1) * 16;
-        grow(table_buffer_, table_bytes, "fog model tile tables",
-             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        grow_buffer(context_, ring_, table_buffer_, table_bytes, "fog model tile tables",
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
         ring_.upload(rec, table_buffer_, table_.data(), table_.size() * 16);
         const std::uint64_t model_bytes =
             std::max<std::uint64_t>(model_records_.size(), 1) * sizeof(shd::GpuWorldModel);
-        grow(model_buffer_, model_bytes, "fog model records", VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        grow_buffer(context_, ring_, model_buffer_, model_bytes, "fog model records",
+                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
         ring_.upload(rec, model_buffer_, model_records_.data(),
                      model_records_.size() * sizeof(shd::GpuWorldModel));
         tables_dirty_ = false;

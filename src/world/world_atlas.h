@@ -116,7 +116,6 @@ private:
     const ModelState* model_state(std::uint32_t index) const;
     bool models_changed(std::span<const ModelRecord> models) const;
     void rebuild_tables(std::span<const ModelRecord> models);
-    void grow(gpu::Buffer& buffer, std::uint64_t bytes, const char* name, VkBufferUsageFlags usage);
 
     gpu::Context& context_;
     core::FrameRing& ring_;
@@ -141,6 +140,12 @@ private:
     std::unordered_map<std::uint64_t, std::uint32_t> slot_of_;
     ModelAtlasStats stats_;
 };
+
+// Makes `buffer` hold at least `bytes` (twice its size when it grows, so that it settles at
+// the largest frame's need); the old buffer is retired through the ring, since a frame in
+// flight may still read it. Its contents are not kept.
+void grow_buffer(gpu::Context& context, core::FrameRing& ring, gpu::Buffer& buffer,
+                 std::uint64_t bytes, const char* name, VkBufferUsageFlags usage);
 
 // The key of a model tile in the model atlas.
 inline std::uint64_t model_tile_key(std::uint32_t model, std::uint64_t tile) {
