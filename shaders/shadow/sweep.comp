@@ -21,6 +21,18 @@ uint br_sweep_bin_entry(uint bin, uint i) { return bin_entries[bins[bin].x + i];
 float br_density_texel(uint i) { return float((density_words[i >> 2] >> ((i & 3u) * 8u)) & 0xFFu) * (1.0f / 255.0f); }
 float br_shadow_history(ivec3 voxel) { return imageLoad(history, voxel).r; }
 void br_shadow_store(ivec3 voxel, float tau) { imageStore(out_optical_depth, voxel, vec4(tau)); }
+// The world volume's voxel fog (shared/world_volume_body.h's sampling function). The sweep
+// needs its extinction alone (density x k, the density layer): the distance and material
+// layers are not read.
+layout(set = 0, binding = 7) uniform usampler3D world_indirection;
+layout(set = 0, binding = 8) uniform sampler3D world_density;
+uint world_indirection_texel(ivec3 cell) { return texelFetch(world_indirection, cell, 0).r; }
+void world_layers_filtered(vec3 uvw, out vec4 field, out vec4 material) {
+    field = vec4(0.5f, textureLod(world_density, uvw, 0.0f).rg, 0.0f);
+    material = vec4(0.0f);
+}
+#include "shared/world_volume_body.h"
+float br_world_extinction(vec3 p) { return world_volume_sample(shadow.world, p).extinction; }
 #include "shared/shadow_volume_sweep_body.h"
 
 void main() {

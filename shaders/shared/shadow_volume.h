@@ -16,7 +16,8 @@
 //
 // What it stores: the optical depth, along the light from each voxel centre to the face
 // nearest the light, of the media that have no closed form (the injected fog volumes with
-// their density textures; the world volume's voxel fog when it exists), plus the cloud
+// their density textures; the world volume's voxel fog, through its one sampling function
+// shared/world_volume_body.h), plus the cloud
 // shadow's at the restart (the face nearest the light; 0 until clouds exist). The analytic
 // height fog is not swept: its optical depth from any point to the light has a closed form
 // (shared/height_fog.h), which shadow_volume_optical_depth adds exactly at each point, so
@@ -29,6 +30,7 @@
 
 #include "shared/common.h"
 #include "shared/height_fog.h"
+#include "shared/world_volume.h"
 
 BR_NAMESPACE_BEGIN
 
@@ -49,8 +51,10 @@ struct ShadowVolumeConstants {
                       // w fog volumes this frame
     vec4 height_fog;  // x extinction at base (1/m), y falloff (1/m), z base height (m),
                       // w 1 when enabled: its closed form is added by the sampling function
+    uvec4 sources;    // x 1 when the world volume's voxel fog is swept (world, below); yzw unused
+    GpuWorldVolume world;  // the world volume's layout (shared/world_volume.h)
 };
-BR_STATIC_ASSERT_SIZE(ShadowVolumeConstants, 9 * 16);
+BR_STATIC_ASSERT_SIZE(ShadowVolumeConstants, 10 * 16 + 64);
 
 // Position of p in voxels (0 at the corner nearest the light; voxel centres at i + 0.5).
 BR_INLINE vec3 shadow_volume_voxel_coord(ShadowVolumeConstants k, vec3 p) {

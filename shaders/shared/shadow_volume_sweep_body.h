@@ -8,6 +8,8 @@
 //   float br_density_texel(uint index);         a density texture's texel, 0..1
 //   float br_shadow_history(ivec3 voxel);       last frame's optical depth at a voxel
 //   void br_shadow_store(ivec3 voxel, float tau);
+//   float br_world_extinction(vec3 p);          the world volume's voxel fog, sigma_t (1/m),
+//                                               read when sources.x is set
 // It includes shared/fog_volume_body.h.
 
 #include "shared/fog_volume_body.h"
@@ -21,9 +23,10 @@ uint shadow_volume_bin(ShadowVolumeConstants k, uvec2 column) {
 }
 
 // Monochrome extinction (1/m) at p of the fog volumes listed for `bin` (as the froxel
-// volume's media: sigma_t times the density texture and the falloff's ramp).
-float shadow_volume_extinction(uint bin, vec3 p) {
-    float sigma_t = 0.0f;
+// volume's media: sigma_t times the density texture and the falloff's ramp) and of the
+// world volume's voxel fog.
+float shadow_volume_extinction(ShadowVolumeConstants k, uint bin, vec3 p) {
+    float sigma_t = k.sources.x != 0u ? br_world_extinction(p) : 0.0f;
     uint listed = br_sweep_bin_count(bin);
     for (uint i = 0u; i < listed; ++i) {
         GpuFogVolume v = br_fog_volume(br_sweep_bin_entry(bin, i));
@@ -53,7 +56,7 @@ void shadow_volume_sweep_column(ShadowVolumeConstants k, uvec2 column) {
         float sum = 0.0f;
         for (uint s = 0u; s < samples; ++s) {
             float w = from + len * ((float(s) + k.sweep.x) / float(samples));
-            sum += shadow_volume_extinction(bin, shadow_volume_world(k, vec3(cx, cy, w)));
+            sum += shadow_volume_extinction(k, bin, shadow_volume_world(k, vec3(cx, cy, w)));
         }
         tau += sum * (len * k.axis_w.w / float(samples));
         from = to;

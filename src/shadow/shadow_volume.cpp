@@ -33,10 +33,11 @@ bool usable_direction(const glm::vec3& l) {
            glm::dot(l, l) > 1e-12f;
 }
 
-gpu::Image make_volume_image(gpu::Context& ctx, const char* name, std::uint32_t n) {
+gpu::Image make_volume_image(gpu::Context& ctx, const char* name, std::uint32_t n,
+                             VkFormat format = VK_FORMAT_R16_SFLOAT) {
     gpu::ImageDesc d;
     d.name = name;
-    d.format = VK_FORMAT_R16_SFLOAT;
+    d.format = format;
     d.kind = gpu::ImageKind::image3d;
     d.width = d.height = d.depth = n;
     return gpu::Image::create(ctx, d);
@@ -193,6 +194,9 @@ ShadowVolume::ShadowVolume(gpu::Context& context, core::FrameRing& ring,
     bin_entry_buffer_ = gpu::Buffer::create(context, "shadow volume bin entries",
                                             k_max_bin_entries * sizeof(std::uint32_t), storage);
     no_density_ = gpu::Buffer::create(context, "shadow volume no density", 16, storage);
+    no_world_indirection_ =
+        make_volume_image(context, "shadow volume no world indirection", 1, VK_FORMAT_R16_UINT);
+    no_world_layer_ = make_volume_image(context, "shadow volume no world layer", 1);
 }
 
 void ShadowVolume::record(gpu::Recorder& rec, const ShadowVolumeFrame& frame) {
@@ -210,7 +214,12 @@ void ShadowVolume::record(gpu::Recorder& rec, const ShadowVolumeFrame& frame) {
     volumes_.assign(frame.fog_volumes.begin(), frame.fog_volumes.end());
     for (shd::GpuFogVolume& v : volumes_) v.rotation = glm::vec4(0.0f);
     bin_sweep_volumes(volumes_, k, bins_);
-    const bool in_reach = !bins_.entries.empty();
+    const ShadowWorldInputs* world = frame.world;
+    if (world) {
+        k.sources.x = 1u;
+        k.world = world->constants;
+    }
+    const bool in_reach = !bins_.entries.empty() || world;
     if (!(k.origin.w > 0.5f) || !in_reach) {
         // Nothing to sweep: the readers take the closed forms only, and the next sweep
         // starts afresh.
@@ -228,7 +237,10 @@ void ShadowVolume::record(gpu::Recorder& rec, const ShadowVolumeFrame& frame) {
         volumes_.size() == last_volumes_.size() &&
         (volumes_.empty() || std::memcmp(volumes_.data(), last_volumes_.data(),
                                          volumes_.size() * sizeof(volumes_[0])) == 0);
-    const bool history = frame.history_valid && has_history_ && same_media && light == last_light_;
+    const bool same_world = (world != nullptr) == had_world_ && !(world && world->changed);
+    const bool history =
+        frame.history_valid && has_history_ && same_media && same_world && light == last_light_;
+    had_world_ = world != nullptr;
     accumulated_ = history ? accumulated_ + 1 : 1;
     // The offsets 0.5 + van der Corput (mod 1): the midpoint on a reset frame, and after 2^m
     // frames the points k / 2^m, a lattice whose running mean integrates a jump in density
@@ -251,9 +263,11 @@ void ShadowVolume::record(gpu::Recorder& rec, const ShadowVolumeFrame& frame) {
     ring_.upload(rec, bin_buffer_, bins_.bins.data(), bins_.bins.size() * sizeof(glm::uvec2));
     ring_.upload(rec, bin_entry_buffer_, bins_.entries.data(),
                  bins_.entries.size() * sizeof(std::uint32_t));
-    record_sweep_pass(rec, constants_buffer_, volume_buffer_, bin_buffer_, bin_entry_buffer_,
-                      frame.density ? *frame.density : no_density_, images_[current_ ^ 1u],
-                      images_[current_], glm::uvec2(settings_.resolution));
+    record_sweep_pass(
+        rec, {constants_buffer_, volume_buffer_, bin_buffer_, bin_entry_buffer_,
+              frame.density ? *frame.density : no_density_, images_[current_ ^ 1u],
+              images_[current_], world ? *world->indirection : no_world_indirection_,
+              world ? *world->density : no_world_layer_, glm::uvec2(settings_.resolution)});
 }
 
 }  // namespace brume::shadow

@@ -43,6 +43,14 @@ ShadowVolumeSettings shadow_volume_settings(Quality quality, float range_m,
 // m, or a resolution outside [8, 512].
 void check_shadow_volume_settings(const ShadowVolumeSettings& settings, const char* where);
 
+// The world volume's voxel fog as the sweep reads it (src/world/world_atlas.h's images).
+struct ShadowWorldInputs {
+    shd::GpuWorldVolume constants{};
+    gpu::Image* indirection = nullptr;  // R16_UINT 3D, one texel per cell
+    gpu::Image* density = nullptr;      // the density layer (BC5: density, extinction per density)
+    bool changed = false;               // tiles or the indirection were written this frame
+};
+
 // The inputs of one frame.
 struct ShadowVolumeFrame {
     glm::vec3 camera_position{0.0f};
@@ -54,6 +62,8 @@ struct ShadowVolumeFrame {
     // density textures' scroll) and their density texel pool (null when none has a texture).
     std::span<const shd::GpuFogVolume> fog_volumes;
     gpu::Buffer* density = nullptr;
+    // The world volume (null: none): its voxel fog is swept with the fog volumes.
+    const ShadowWorldInputs* world = nullptr;
     std::uint32_t jitter_index = 0;
     bool history_valid = false;  // false on camera cuts and the first frame
 };
@@ -103,20 +113,35 @@ private:
     gpu::Image images_[2];
     std::uint32_t current_ = 0;
     gpu::Buffer constants_buffer_, volume_buffer_, bin_buffer_, bin_entry_buffer_, no_density_;
+    // Bound where there is no world volume (never read: sources.x is 0).
+    gpu::Image no_world_indirection_, no_world_layer_;
     shd::ShadowVolumeConstants constants_{};
     SweepBins bins_;
     // Last swept frame: its origin index (voxels along u, v, w), light and media, to decide
     // whether its values may be blended into this frame's.
     bool has_history_ = false;
+    bool had_world_ = false;
     glm::ivec3 last_origin_{0};
     glm::vec3 last_light_{0.0f};
     std::vector<shd::GpuFogVolume> volumes_, last_volumes_;
     std::uint32_t accumulated_ = 0;
 };
 
+// What the sweep binds.
+struct SweepResources {
+    gpu::Buffer& constants;
+    gpu::Buffer& volumes;
+    gpu::Buffer& bins;
+    gpu::Buffer& bin_entries;
+    gpu::Buffer& density;
+    gpu::Image& history;
+    gpu::Image& out;
+    gpu::Image& world_indirection;
+    gpu::Image& world_density;  // the density layer: the extinction is all the sweep needs
+    glm::uvec2 columns;
+};
+
 // Records the sweep (shadow/sweep.comp): one invocation per column.
-void record_sweep_pass(gpu::Recorder& rec, gpu::Buffer& constants, gpu::Buffer& volumes,
-                       gpu::Buffer& bins, gpu::Buffer& bin_entries, gpu::Buffer& density,
-                       gpu::Image& history, gpu::Image& out, glm::uvec2 columns);
+void record_sweep_pass(gpu::Recorder& rec, const SweepResources& r);
 
 }  // namespace brume::shadow

@@ -42,6 +42,7 @@ struct ShadowCpu {
     float br_density_texel(uint i) const { return float(density_texels[i]) * (1.0f / 255.0f); }
     float br_shadow_history(ivec3 v) const { return (*history)[index(v)]; }
     void br_shadow_store(ivec3 v, float tau) { out[index(v)] = tau; }
+    float br_world_extinction(vec3) const { return 0.0f; }  // these tests hold no world
     float br_shadow_volume_fetch(vec3 uvw) const {
         const ivec3 n(int(sv.size.x), int(sv.size.y), int(sv.size.z));
         const vec3 p = clamp(uvw * vec3(n) - vec3(0.5f), vec3(0.0f), vec3(n - ivec3(1)));
