@@ -5,7 +5,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -45,6 +48,86 @@ struct WorldVolumeSettings {
     std::uint32_t atlas_tiles = 4096;                 // tile slots (the 15-bit address: <= 32767)
     std::uint32_t tile_updates_per_frame = 32;        // GPU tile writes per frame, nearest first
     std::uint32_t max_instances = 65536;
+    // The model tile cache (src/world/model_tile_cache.h): compressed model tiles (4 KiB each)
+    // kept on the CPU, least recently used dropped first, and how many a frame hands the GPU.
+    std::uint64_t model_cache_bytes = 64ull << 20;   // 16384 tiles
+    std::uint32_t model_tile_loads_per_frame = 256;  // 1 MiB of uploads a frame
+};
+
+// A spawned instance. Ids stay valid until the instance is removed and are never reused
+// (a slot's generation changes), so a stale id is refused, never taken for another instance.
+struct FogInstanceId {
+    std::uint64_t value = 0;  // 0: no instance
+    bool operator==(const FogInstanceId&) const = default;
+};
+
+// What the world holds (the memory report and the debug overlay read it).
+struct FogWorldStats {
+    std::uint32_t instances = 0;
+    std::uint32_t models = 0;           // distinct model files open
+    std::uint32_t allocated_tiles = 0;  // atlas slots in use (own and shared uniform tiles)
+    std::uint32_t own_tiles = 0;        // cells with a tile of their own
+    std::uint32_t uniform_tiles = 0;    // shared uniform slots
+    std::uint32_t uniform_cells = 0;    // cells that read a shared uniform slot
+    std::uint32_t uniform_reuse = 0;    // slots saved by sharing: uniform_cells - uniform_tiles
+    std::uint32_t dropped_cells = 0;    // cells read as empty because the atlas is full
+    std::uint32_t dirty_cells = 0;      // cells waiting for their tile write
+    // The model tile cache (src/world/model_tile_cache.h).
+    std::uint64_t cache_hits = 0, cache_misses = 0, cache_loads = 0, cache_evictions = 0;
+    std::uint64_t cache_load_failures = 0;
+    std::uint64_t cache_resident_tiles = 0, cache_resident_bytes = 0, cache_in_flight = 0;
+    // CPU memory of the indirection (2 bytes a cell) and of the world's own structures.
+    std::uint64_t indirection_bytes = 0, cpu_bytes = 0;
+};
+
+namespace world {
+struct WorldFrameUpdate;
+class WorldState;
+}  // namespace world
+
+// The world volume's CPU side, as a game drives it: instances spawned, moved and removed at
+// any time, between frames; each frame the volumetrics context calls update() with the
+// camera and records what it returns. Bad input throws brume::Error naming the instance and
+// the field, and leaves the world as it was. Not thread-safe: one thread drives it (the
+// model tiles load on a thread of its own).
+class FogWorld {
+public:
+    // Warnings (an instance clipped to the grid, the atlas full, a model tile that cannot be
+    // read), each said once; without a sink they are kept for take_warnings().
+    using WarningSink = std::function<void(const std::string&)>;
+
+    // Throws brume::Error naming "world" and the field for settings it cannot use.
+    explicit FogWorld(const WorldVolumeSettings& settings, WarningSink warnings = {});
+    ~FogWorld();
+    FogWorld(FogWorld&&) noexcept;
+    FogWorld& operator=(FogWorld&&) noexcept;
+
+    // Opens the model (once per file, shared by every instance that uses it) and places the
+    // instance. `where` names it in errors (a scene file's "media.fog_instances[3]"); empty:
+    // "fog instance spawn (model <path>)".
+    FogInstanceId spawn(const FogInstanceDesc& desc, const std::string& where = {});
+    void move(FogInstanceId id, glm::vec3 position, glm::quat rotation, float scale);
+    void set_material(FogInstanceId id, const FogMaterial& material);
+    void remove(FogInstanceId id);
+    void clear();  // every instance removed
+
+    bool contains(FogInstanceId id) const;
+    const FogInstanceDesc& instance(FogInstanceId id) const;
+    FogWorldStats stats() const;
+    const WorldVolumeSettings& settings() const;
+    std::vector<std::string> take_warnings();
+
+    // The frame's update for the GPU side (src/world/world_update.h): the indirection, the
+    // tile writes nearest `camera_position` first and the model tiles they read. Valid until
+    // the next update() or change; the context calls it once a frame.
+    const world::WorldFrameUpdate& update(glm::vec3 camera_position);
+
+    // The state behind the API, for the tests and the GPU side's own tests.
+    world::WorldState& state() { return *state_; }
+    const world::WorldState& state() const { return *state_; }
+
+private:
+    std::unique_ptr<world::WorldState> state_;
 };
 
 }  // namespace brume

@@ -11,6 +11,8 @@
 
 #include <glm/glm.hpp>
 
+#include "brume/fog_world.h"
+
 namespace brume {
 
 // One key of a camera path; the camera interpolates between keys in time.
@@ -183,6 +185,9 @@ struct MediumVolume {
 struct MediaDesc {
     HeightFogDesc height_fog;
     std::vector<MediumVolume> volumes;
+    // Voxel fog: baked models placed in the world volume (brume/fog_world.h); a scene file's
+    // model paths are resolved against its folder.
+    std::vector<FogInstanceDesc> fog_instances;
 };
 
 enum class Quality : std::uint32_t { low = 0, medium = 1, high = 2, ultra = 3 };
@@ -221,6 +226,8 @@ struct SceneLimits {
     static constexpr std::uint32_t max_point_lights = 1024;
     static constexpr std::uint32_t max_primitives = 1024;
     static constexpr std::uint32_t max_medium_volumes = 4096;
+    // A scene file's fog model instances; a game spawns more through brume::FogWorld.
+    static constexpr std::uint32_t max_fog_instances = 4096;
     static constexpr std::uint32_t max_density_texture_side = 256;  // texels
     static constexpr std::uint64_t max_density_texels = 16u << 20;  // all textures
     static constexpr std::uint32_t max_terrain_resolution = 8192;

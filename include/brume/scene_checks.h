@@ -456,6 +456,41 @@ inline void check(const MediumVolume& m, const Report& r) {
     }
 }
 
+inline void check(const FogMaterial& m, const Report& r) {
+    const detail::Fields f(r, sections::fog_material);
+    f.vec3("albedo", m.scattering_albedo);
+    f.number("extinction", m.extinction_per_m);
+    f.integer("noise_type", m.noise_type);
+    f.number("noise_scale", m.noise_scale_m);
+    f.number("noise_strength", m.noise_strength);
+    if (m.danger != DangerClass::none && m.danger != DangerClass::dangerous &&
+        m.danger != DangerClass::deadly) {
+        r.fail({"danger"}, "unknown danger class " + std::to_string(std::uint32_t(m.danger)) +
+                               "; expected none (0), dangerous (1) or deadly (2)");
+    }
+}
+
+inline void check(const FogInstanceDesc& d, const Report& r) {
+    const detail::Fields f(r, sections::fog_instance);
+    if (d.model.empty()) r.fail({"model"}, "must name a baked fog model (.brumefog)");
+    f.vec3("position", d.position);
+    const glm::quat& q = d.rotation;
+    if (!std::isfinite(q.w) || !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+        r.fail({"rotation"}, "not finite");
+    const double length =
+        std::sqrt(double{q.w} * q.w + double{q.x} * q.x + double{q.y} * q.y + double{q.z} * q.z);
+    if (!(std::fabs(length - 1.0) <= k_max_quaternion_length_error)) {
+        r.fail({"rotation"},
+               "the quaternion (w, x, y, z) = (" + format_number(shortest(q.w)) + ", " +
+                   format_number(shortest(q.x)) + ", " + format_number(shortest(q.y)) + ", " +
+                   format_number(shortest(q.z)) + ") has length " + format_number(length) +
+                   "; a rotation is unit length (within " +
+                   format_number(k_max_quaternion_length_error) + "), or it would scale the model");
+    }
+    f.number("scale", d.scale);
+    check(d.material, Under(r, {"material"}));
+}
+
 inline void check(const OutputDesc& o, const Report& r) {
     const detail::Fields f(r, sections::output);
     f.integer("width", o.width);

@@ -145,6 +145,16 @@ inline constexpr double k_max_emission = 1.0e6;           // cd/m^2, as the sky;
 inline constexpr double k_max_volume_density = 1.0e3;     // the multiplier, as the coefficients
 // Density texture coordinates: repeats per box, offsets and scrolling far past any use.
 inline constexpr double k_max_texture_transform = 1.0e6;
+// Fog model instances (brume/fog_world.h): a model drawn 1000 times smaller or larger than
+// it was baked is a unit mistake, not a use (a 16 m voxel becomes 16 mm or 16 km).
+inline constexpr double k_min_fog_instance_scale = 1.0e-3;
+inline constexpr double k_max_fog_instance_scale = 1.0e3;
+// The detail noise's channels (shaders/shared/detail_noise.h: DETAIL_NOISE_CHANNELS; the world
+// library checks that they agree): a material's noise type picks one.
+inline constexpr int k_detail_noise_channels = 4;
+// A rotation's quaternion must be unit length to this: float rounding of a normalised or
+// composed quaternion is ~1e-7 per operation; beyond this it would scale the model too.
+inline constexpr double k_max_quaternion_length_error = 1.0e-3;
 // Position and target closer than this give a view direction too noisy to normalise.
 inline constexpr double k_min_view_distance_m = 1.0e-4;
 // A light direction shorter than this has no direction to normalise.
@@ -395,6 +405,27 @@ inline constexpr Key k_capsule[] = {
 inline constexpr Key k_media[] = {
     nullable(object("height_fog", "height_fog")),
     array("volumes", "medium_box medium_sphere", closed(0.0, SceneLimits::max_medium_volumes)),
+    array("fog_instances", "fog_instance", closed(0.0, SceneLimits::max_fog_instances)),
+};
+
+// A fog model instance: the baked model (a path relative to the scene file), its placement
+// (world from model = T R S, R = Ry Rx Rz from "rotation" in degrees, as a medium box's) and
+// its material.
+inline constexpr Key k_fog_instance[] = {
+    required(string("model", k_non_empty)),
+    required(vec3("position", k_coord)),
+    vec3("rotation", k_rotation),
+    number("scale", closed(k_min_fog_instance_scale, k_max_fog_instance_scale)),
+    object("material", "fog_material"),
+};
+
+inline constexpr Key k_fog_material[] = {
+    vec3("albedo", k_albedo),
+    number("extinction", k_coefficient),
+    integer("noise_type", closed(0.0, k_detail_noise_channels - 1.0)),
+    number("noise_scale", open_closed(0.0, k_max_coord)),
+    number("noise_strength", closed(0.0, 1.0)),
+    choice("danger", "none dangerous deadly"),
 };
 
 inline constexpr Key k_height_fog[] = {
@@ -481,6 +512,10 @@ inline constexpr Section medium_box{"medium_box", "/media/volumes/*", keys::k_me
 inline constexpr Section medium_sphere{"medium_sphere", "/media/volumes/*", keys::k_medium_sphere};
 inline constexpr Section density_texture{"density_texture", "/media/volumes/*/density_texture",
                                          keys::k_density_texture};
+inline constexpr Section fog_instance{"fog_instance", "/media/fog_instances/*",
+                                      keys::k_fog_instance};
+inline constexpr Section fog_material{"fog_material", "/media/fog_instances/*/material",
+                                      keys::k_fog_material};
 inline constexpr Section output{"output", "/output", keys::k_output};
 // Every section, the top level first.
 inline constexpr const Section* k_all[] = {
@@ -507,6 +542,8 @@ inline constexpr const Section* k_all[] = {
     &medium_box,
     &medium_sphere,
     &density_texture,
+    &fog_instance,
+    &fog_material,
     &output,
 };
 inline std::span<const Section* const> all() {

@@ -89,6 +89,12 @@ inline void validate(const DensityTextureUse& texture, const std::string& where)
 inline void validate(const MediumVolume& volume, const std::string& where) {
     scene::detail::validate_with_fields(volume, where);
 }
+inline void validate(const FogMaterial& material, const std::string& where) {
+    scene::detail::validate_with_fields(material, where);
+}
+inline void validate(const FogInstanceDesc& instance, const std::string& where) {
+    scene::detail::validate_with_fields(instance, where);
+}
 inline void validate(const OutputDesc& output, const std::string& where) {
     scene::detail::validate_with_fields(output, where);
 }

@@ -6,6 +6,7 @@
 
 #include "brume/error.h"
 #include "shared/fog_tile.h"
+#include "voxel/fog_model_file.h"
 
 namespace brume::world {
 
@@ -30,6 +31,19 @@ void check_world_settings(const WorldVolumeSettings& s, const char* where) {
             fmt::format("{}.tile_updates_per_frame: 0: no tile could ever be written", where));
     if (s.max_instances == 0)
         throw Error(fmt::format("{}.max_instances: 0: no instance could be placed", where));
+    if (s.model_tile_loads_per_frame == 0)
+        throw Error(fmt::format(
+            "{}.model_tile_loads_per_frame: 0: no cell that needs a model tile could be written",
+            where));
+    // A frame's loads stay resident until the GPU side has copied them, and the ones arriving
+    // for the next frame must fit beside them, or tiles would be dropped before their use.
+    const std::uint64_t least = 2ull * s.model_tile_loads_per_frame * voxel::FOG_TILE_PAYLOAD_BYTES;
+    if (s.model_cache_bytes < least)
+        throw Error(
+            fmt::format("{}.model_cache_bytes: {}: must be at least {} (two frames of "
+                        "model_tile_loads_per_frame = {} tiles of {} bytes)",
+                        where, s.model_cache_bytes, least, s.model_tile_loads_per_frame,
+                        voxel::FOG_TILE_PAYLOAD_BYTES));
 }
 
 float world_voxel_size(const WorldVolumeSettings& s) {

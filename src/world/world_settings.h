@@ -18,7 +18,8 @@ inline constexpr std::uint32_t max_cells_per_axis = 1024u;
 
 // Throws brume::Error naming `where`.field and the reason for settings a world cannot use:
 // zero or oversized grids, a non-finite or non-positive cell size or origin, an atlas of 0
-// or more than max_atlas_tiles tiles, a zero update budget or instance limit.
+// or more than max_atlas_tiles tiles, a zero update budget or instance limit, no model tile
+// loads a frame or a model cache smaller than two frames of them.
 void check_world_settings(const WorldVolumeSettings& settings, const char* where);
 
 // Voxels along a cell's edge (one tile of 16^3 texels spans 15 voxels) and their size.

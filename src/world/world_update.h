@@ -27,6 +27,9 @@ struct ModelRecord {
     std::uint32_t index = 0;
     const voxel::FogModelHeader* header = nullptr;
     const std::vector<voxel::TileEntry>* tiles = nullptr;
+    // Changes each time the index is given to another model (header null while free): a GPU
+    // cache keyed by (index, tile) drops what it holds of an index whose generation changed.
+    std::uint32_t generation = 0;
 };
 
 // A compressed model tile the GPU model atlas must hold before a tile write that needs it.
