@@ -105,6 +105,8 @@ Scene parse_scene(const std::string& json_text, const std::string& source_name,
          "SceneLimits::max_primitives"},
         {"/media/volumes", SceneLimits::max_medium_volumes, "medium volumes",
          "SceneLimits::max_medium_volumes"},
+        {"/media/fog_instances", SceneLimits::max_fog_instances, "fog instances",
+         "SceneLimits::max_fog_instances"},
     };
     reader::JsonLimits limits;
     limits.max_depth = k_max_json_depth;

@@ -1,6 +1,8 @@
-// The "media" section: the height fog and the medium volumes, with their phase functions
-// and density textures.
+// The "media" section: the height fog, the medium volumes, with their phase functions and
+// density textures, and the fog model instances.
 #include <cstdint>
+#include <filesystem>
+#include <system_error>
 
 #include "brume/scene_checks.h"
 #include "brume/scene_keys.h"
@@ -136,7 +138,56 @@ void parse_medium_volume(const Obj& any, MediumVolume& m, const std::string& bas
     check(m, reader::FileReport(o));
 }
 
+void parse_fog_material(const Obj& o, FogMaterial& m) {
+    o.allow();
+    o.opt("albedo", m.scattering_albedo);
+    o.opt("extinction", m.extinction_per_m);
+    o.opt("noise_type", m.noise_type);
+    o.opt("noise_scale", m.noise_scale_m);
+    o.opt("noise_strength", m.noise_strength);
+    o.opt("danger", m.danger, "danger class",
+          {std::pair{std::string_view("none"), DangerClass::none},
+           std::pair{std::string_view("dangerous"), DangerClass::dangerous},
+           std::pair{std::string_view("deadly"), DangerClass::deadly}});
+    check(m, reader::FileReport(o));
+}
+
+void parse_fog_instance(const Obj& o, FogInstanceDesc& d, const std::string& base_dir) {
+    const reader::Ctx& ctx = o.ctx();
+    o.allow({{"density",
+              "does not apply to a fog instance: its model holds the density, and "
+              "\"material\": {\"extinction\": ...} turns it into a coefficient"}});
+    const std::string model_ptr = o.child("model");
+    const std::string& file = reader::read_string(
+        ctx, o.require("model", "the path of a baked fog model (.brumefog)"), model_ptr);
+    if (file.empty()) ctx.fail(model_ptr, "must be a non-empty path to a baked fog model");
+    reader::check_path_length(ctx, file, model_ptr);
+    // Missing now rather than when the world first spawns it; its content is checked then.
+    d.model = resolve_scene_path(base_dir, file);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(d.model, ec)) {
+        ctx.fail(model_ptr,
+                 "fog model " + reader::quote(file) + " not found" +
+                     (d.model != file ? " (looked for " + d.model + ")" : std::string()));
+    }
+    d.position = o.req_vec3("position");
+    glm::vec3 degrees(0.0f);
+    o.opt("rotation", degrees);
+    d.rotation = fog_instance_rotation(degrees);
+    o.opt("scale", d.scale);
+    if (const reader::json* m = o.find("material"))
+        parse_fog_material(Obj(ctx, *m, o.child("material"), sections::fog_material), d.material);
+    check(d, reader::FileReport(o));
+}
+
 }  // namespace
+
+glm::quat fog_instance_rotation(glm::vec3 degrees) {
+    // World from model = Ry Rx Rz, as a medium box's yaw, pitch and roll.
+    return glm::angleAxis(glm::radians(degrees.y), glm::vec3(0.0f, 1.0f, 0.0f)) *
+           glm::angleAxis(glm::radians(degrees.x), glm::vec3(1.0f, 0.0f, 0.0f)) *
+           glm::angleAxis(glm::radians(degrees.z), glm::vec3(0.0f, 0.0f, 1.0f));
+}
 
 void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
     const reader::Ctx& ctx = o.ctx();
@@ -147,6 +198,17 @@ void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
     } else {
         parse_height_fog(Obj(ctx, *fog, o.child("height_fog"), sections::height_fog),
                          media.height_fog);
+    }
+    if (const reader::json* instances = o.find("fog_instances")) {
+        const std::string ptr = o.child("fog_instances");
+        reader::check_array(ctx, *instances, ptr, "fog instances",
+                            sections::media.key("fog_instances"), "SceneLimits::max_fog_instances");
+        media.fog_instances.resize(instances->size());
+        for (std::size_t i = 0; i < instances->size(); ++i) {
+            parse_fog_instance(
+                Obj(ctx, (*instances)[i], reader::index_pointer(ptr, i), sections::fog_instance),
+                media.fog_instances[i], base_dir);
+        }
     }
     const reader::json* volumes = o.find("volumes");
     if (volumes == nullptr) return;

@@ -283,6 +283,8 @@ TEST(SceneSchema, EveryAcceptedKeyIsRead) {
     hf.max_height_m = 1.0f;
     write_heightmap_png(dir.file("height.png"), hf);
     io::write_png(dir.file("density.png"), io::ImageRGBA8::make(4, 8, {128, 128, 128, 255}));
+    // A fog instance's model must exist when the scene is read; its content is the world's.
+    std::ofstream(dir.file("fog.brumefog")) << "a model";
 
     const std::string with_path = R"({
       "$schema": "../docs/scene.schema.json", "brume_scene": 1,
@@ -317,7 +319,11 @@ TEST(SceneSchema, EveryAcceptedKeyIsRead) {
                                "scroll": [0, 0.1, 0]}},
           {"shape": "sphere", "center": [-1, 0, 2], "radius": 2, "scattering": [0.5, 0.5, 0.5],
            "absorption": [1, 1, 1], "emission": [1, 1, 1], "phase": {"g1": 0.9, "w": 1}, "density": 0.5,
-           "falloff": 0.25, "density_texture": {"file": "density.png", "slices": 4}}]},
+           "falloff": 0.25, "density_texture": {"file": "density.png", "slices": 4}}],
+        "fog_instances": [
+          {"model": "fog.brumefog", "position": [1, 2, 3], "rotation": [10, 20, 30], "scale": 2,
+           "material": {"albedo": [0.9, 0.8, 0.7], "extinction": 0.1, "noise_type": 2, "noise_scale": 64,
+                        "noise_strength": 0.5, "danger": "deadly"}}]},
       "quality": "ultra",
       "output": {"width": 64, "height": 32, "frames": 2}
     })";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "brume/scene.h"
 #include "scene/json_reader.h"
@@ -29,6 +30,8 @@ void parse_atmosphere(const reader::Ctx& ctx, const reader::json& v, const std::
 void parse_geometry(const reader::Obj& o, GeometryDesc& geometry, const std::string& base_dir);
 
 void parse_media(const reader::Obj& o, MediaDesc& media, const std::string& base_dir);
+// A fog instance's "rotation" ([x, y, z] degrees) as its quaternion: R = Ry Rx Rz.
+glm::quat fog_instance_rotation(glm::vec3 degrees);
 
 void parse_output(const reader::Obj& o, OutputDesc& output);
 

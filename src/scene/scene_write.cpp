@@ -1,6 +1,8 @@
 // write_scene_json(): a scene back in the file format, every key spelled out.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +19,29 @@ using ojson = nlohmann::ordered_json;
 
 ojson vec(glm::vec3 v) {
     return ojson::array({shortest(v.x), shortest(v.y), shortest(v.z)});
+}
+
+// The yaw, pitch and roll (degrees) of R = Ry Rx Rz, which fog_instance_rotation() reads back
+// to float rounding.
+glm::vec3 fog_instance_degrees(glm::quat q) {
+    const glm::mat3 m = glm::mat3_cast(glm::normalize(q));  // m[column][row]
+    const float sin_pitch = std::clamp(-m[2][1], -1.0f, 1.0f);
+    float yaw = 0.0f, pitch = std::asin(sin_pitch), roll = 0.0f;
+    if (std::fabs(sin_pitch) < 0.99999f) {
+        yaw = std::atan2(m[2][0], m[2][2]);
+        roll = std::atan2(m[0][1], m[1][1]);
+    } else {  // pitch +-90 degrees: yaw and roll turn about one axis; all of it is yaw
+        yaw = std::atan2(-m[0][2], m[0][0]);
+    }
+    return glm::degrees(glm::vec3(pitch, yaw, roll));
+}
+
+// A model path as the file gives it: relative to the scene's folder when it lies below it.
+std::string scene_relative(const std::string& path, const std::string& base_dir) {
+    if (base_dir.empty()) return path;
+    const std::filesystem::path rel = std::filesystem::path(path).lexically_relative(base_dir);
+    if (rel.empty() || *rel.begin() == "..") return path;
+    return rel.string();
 }
 
 // Like dump(2), but arrays of plain values stay on one line: "[0.0, 2.0, 10.0]".
@@ -213,6 +238,24 @@ std::string write_scene_json(const Scene& scene) {
                                     {"offset", vec(m.density_texture.offset)},
                                     {"scroll", vec(m.density_texture.scroll)}};
         volumes.push_back(std::move(j));
+    }
+
+    ojson& instances = media["fog_instances"] = ojson::array();
+    static constexpr const char* danger_names[] = {"none", "dangerous", "deadly"};
+    for (const FogInstanceDesc& d : scene.media.fog_instances) {
+        const FogMaterial& m = d.material;
+        instances.push_back(
+            {{"model", scene_relative(d.model, scene.base_dir)},
+             {"position", vec(d.position)},
+             {"rotation", vec(fog_instance_degrees(d.rotation))},
+             {"scale", shortest(d.scale)},
+             {"material",
+              {{"albedo", vec(m.scattering_albedo)},
+               {"extinction", shortest(m.extinction_per_m)},
+               {"noise_type", m.noise_type},
+               {"noise_scale", shortest(m.noise_scale_m)},
+               {"noise_strength", shortest(m.noise_strength)},
+               {"danger", danger_names[std::min(static_cast<std::uint32_t>(m.danger), 2u)]}}}});
     }
 
     static constexpr const char* quality_names[] = {"low", "medium", "high", "ultra"};
