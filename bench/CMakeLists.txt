@@ -25,3 +25,8 @@ target_include_directories(brume_soak PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJEC
 add_executable(brume_bc_bench bc_bench.cpp)
 target_link_libraries(brume_bc_bench PRIVATE brume_assets brume_voxel brume_warnings benchmark::benchmark)
 target_include_directories(brume_bc_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+# The world volume's CPU update per frame with 1000 instances, static and 10 moving
+# (bench/world_bench.cpp): CPU only, no Vulkan device.
+add_executable(brume_world_bench world_bench.cpp)
+target_link_libraries(brume_world_bench PRIVATE brume_world brume_assets brume_warnings benchmark::benchmark)
+target_include_directories(brume_world_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)

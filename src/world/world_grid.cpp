@@ -309,10 +309,16 @@ void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTil
         frame_loads_.clear();
         order_.clear();
         for (const std::uint32_t c : dirty_) order_.emplace_back(distance_to(c, camera), c);
-        std::sort(order_.begin(), order_.end());
         const std::uint32_t max_writes = settings_.tile_updates_per_frame;
         const std::uint32_t max_loads = settings_.model_tile_loads_per_frame;
         const std::uint32_t max_examined = k_examined_per_write * max_writes;
+        // Only the nearest max_examined can be examined: those in order, the rest left as they
+        // are (linear in the dirty cells, not n log n).
+        if (order_.size() > max_examined) {
+            std::nth_element(order_.begin(), order_.begin() + max_examined, order_.end());
+            order_.resize(max_examined);
+        }
+        std::sort(order_.begin(), order_.end());
         std::uint32_t examined = 0;
         const auto write = [&](std::uint32_t c, std::uint16_t slot) {
             TileWrite& w = out.writes.emplace_back();
