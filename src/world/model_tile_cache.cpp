@@ -171,6 +171,15 @@ const voxel::TilePayload* ModelTileCache::request(std::uint32_t model, std::uint
     return nullptr;
 }
 
+bool ModelTileCache::listed(std::uint64_t k) const {
+    const auto it = resident_.find(k);
+    return it != resident_.end() && it->second.listed_frame == frame_;
+}
+
+void ModelTileCache::list(std::uint64_t k) {
+    resident_.at(k).listed_frame = frame_;
+}
+
 bool ModelTileCache::failed(std::uint32_t model, std::uint64_t tile) const {
     return failed_.count(key(model, tile)) != 0;
 }

@@ -80,6 +80,10 @@ public:
     // next begin_frame() (a hit); otherwise a load is queued (a miss) or already on its way (a
     // wait) and the answer is null. A tile that could not be read stays null, asked or not.
     const voxel::TilePayload* request(std::uint32_t model, std::uint64_t tile);
+    // Whether a resident tile is in this frame's loads already, and marking it so (the world
+    // lists each payload once a frame; a stamp, so no set is built each frame).
+    bool listed(std::uint64_t key) const;
+    void list(std::uint64_t key);
     bool failed(std::uint32_t model, std::uint64_t tile) const;
     bool resident(std::uint32_t model, std::uint64_t tile) const;
     CacheCounters counters() const;
@@ -110,6 +114,7 @@ private:
         std::unique_ptr<voxel::TilePayload> payload;
         std::list<std::uint64_t>::iterator lru;
         std::uint64_t used_frame = 0;
+        std::uint64_t listed_frame = 0;
     };
     struct Job {
         std::uint64_t key = 0;

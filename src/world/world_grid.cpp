@@ -302,11 +302,12 @@ bool WorldGrid::slot_to_write(std::uint32_t c, float distance, glm::vec3 camera,
 void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTileCache& cache,
                        WorldFrameUpdate& out) {
     out.loads.clear();
+    // The writes' instance lists keep their memory for the next frame's writes.
+    for (TileWrite& w : out.writes) spare_lists_.push_back(std::move(w.instances));
     out.writes.clear();
     indirection_changed_ = false;
     far_built_ = false;
     if (!dirty_.empty()) {
-        frame_loads_.clear();
         order_.clear();
         for (const std::uint32_t c : dirty_) order_.emplace_back(distance_to(c, camera), c);
         const std::uint32_t max_writes = settings_.tile_updates_per_frame;
@@ -322,6 +323,10 @@ void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTil
         std::uint32_t examined = 0;
         const auto write = [&](std::uint32_t c, std::uint16_t slot) {
             TileWrite& w = out.writes.emplace_back();
+            if (!spare_lists_.empty()) {
+                w.instances = std::move(spare_lists_.back());
+                spare_lists_.pop_back();
+            }
             w.cell = cell_at(c);
             w.atlas_tile = slot;
             w.instances.assign(cells_[c].instances.begin(), cells_[c].instances.end());
@@ -375,7 +380,7 @@ void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTil
                         cache.request(std::uint32_t(k >> 32), k & 0xffffffffull);
                     ready = ready && p != nullptr;
                     payloads_.push_back(p);
-                    new_loads += frame_loads_.count(k) == 0 ? 1u : 0u;
+                    new_loads += p != nullptr && !cache.listed(k) ? 1u : 0u;
                 }
                 if (!ready) continue;
                 if (!out.writes.empty() && out.loads.size() + new_loads > max_loads) continue;
@@ -386,7 +391,8 @@ void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTil
                 cell.holds = Holds::own;
                 cell.slot = slot;
                 for (std::size_t i = 0; i < needed_.size(); ++i) {
-                    if (!frame_loads_.insert(needed_[i]).second) continue;
+                    if (cache.listed(needed_[i])) continue;
+                    cache.list(needed_[i]);
                     out.loads.push_back(ModelTileLoad{std::uint32_t(needed_[i] >> 32),
                                                       needed_[i] & 0xffffffffull, payloads_[i]});
                 }
@@ -415,10 +421,9 @@ std::uint64_t WorldGrid::cpu_bytes() const {
         needed_.capacity() * sizeof(std::uint64_t) + payloads_.capacity() * sizeof(void*);
     for (const Cell& c : cells_) bytes += c.instances.capacity() * sizeof(std::uint32_t);
     // Hash nodes: the key, the value and a next pointer; the bucket array.
+    for (const auto& l : spare_lists_) bytes += sizeof(l) + l.capacity() * sizeof(std::uint32_t);
     bytes += shared_.size() * (sizeof(UniformKey) + sizeof(Shared) + sizeof(void*)) +
-             shared_.bucket_count() * sizeof(void*) +
-             frame_loads_.size() * (sizeof(std::uint64_t) + sizeof(void*)) +
-             frame_loads_.bucket_count() * sizeof(void*);
+             shared_.bucket_count() * sizeof(void*);
     return bytes;
 }
 

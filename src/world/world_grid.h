@@ -40,7 +40,6 @@
 #include <span>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -167,7 +166,7 @@ private:
     bool far_built_ = false;
     std::vector<std::uint64_t> needed_;
     std::vector<const voxel::TilePayload*> payloads_;
-    std::unordered_set<std::uint64_t> frame_loads_;
+    std::vector<std::vector<std::uint32_t>> spare_lists_;  // last frame's TileWrite lists
 };
 
 }  // namespace brume::world

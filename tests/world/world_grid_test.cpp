@@ -2,6 +2,7 @@
 // against a rebuild from scratch, uniform tiles shared, the frame budget nearest first, a full
 // atlas, and cells written only once their model tiles are resident.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <condition_variable>
@@ -9,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include <fmt/format.h>
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
@@ -61,6 +63,41 @@ FogMaterial material(float albedo, DangerClass danger = DangerClass::none) {
     m.scattering_albedo = glm::vec3(albedo);
     m.danger = danger;
     return m;
+}
+
+// Problems with `world`'s indirection against a world built from scratch with the same
+// instances: the same cells empty, and the same cells sharing a slot (slot numbers depend on
+// the order of allocation, so the partition is compared: one slot here is one slot there).
+std::vector<std::string> compare_with_fresh_world(const FogWorld& world) {
+    FogWorld fresh(world.settings());
+    const FogInstances& in = world.state().instances;
+    for (std::uint32_t s = 0; s < in.slot_count(); ++s)
+        if (in.live(s)) fresh.spawn(in.desc(s));
+    std::vector<std::string> problems;
+    if (drain(fresh, glm::vec3(0.0f)) < 0) return {"the fresh world never drained"};
+    const auto a = world.state().grid.indirection(), b = fresh.state().grid.indirection();
+    std::vector<int> a_to_b(indirection_address_mask + 1, -1),
+        b_to_a(indirection_address_mask + 1, -1);
+    for (std::size_t c = 0; c < a.size() && problems.size() < 20; ++c) {
+        if ((a[c] == indirection_empty) != (b[c] == indirection_empty)) {
+            problems.push_back(
+                fmt::format("cell {}: {:#06x} here, {:#06x} from scratch", c, a[c], b[c]));
+            continue;
+        }
+        if (a[c] == indirection_empty) continue;
+        if (a_to_b[a[c]] == -1 && b_to_a[b[c]] == -1) {
+            a_to_b[a[c]] = b[c];
+            b_to_a[b[c]] = a[c];
+        } else if (a_to_b[a[c]] != b[c] || b_to_a[b[c]] != a[c]) {
+            problems.push_back(fmt::format(
+                "cell {}: slot {} here, {} from scratch, shared differently", c, a[c], b[c]));
+        }
+    }
+    if (world.stats().allocated_tiles != fresh.stats().allocated_tiles)
+        problems.push_back(fmt::format("{} tiles here, {} from scratch",
+                                       world.stats().allocated_tiles,
+                                       fresh.stats().allocated_tiles));
+    return problems;
 }
 
 class WorldGridTest : public test::TempDirTest {
@@ -161,6 +198,10 @@ TEST_F(WorldGridTest, RandomStepsKeepTheBooksAndMatchARebuild) {
         const auto rebuild =
             grid.compare_with_rebuild(world.state().instances, world.state().cache);
         ASSERT_TRUE(rebuild.empty()) << "step " << step << ":\n" << joined(rebuild);
+        if (step % 50 == 49) {
+            const auto fresh = compare_with_fresh_world(world);
+            ASSERT_TRUE(fresh.empty()) << "step " << step << ":\n" << joined(fresh);
+        }
         const FogWorldStats st = world.stats();
         EXPECT_EQ(st.dropped_cells, 0u) << "the atlas is large enough for every cell";
         most_reuse = std::max(most_reuse, st.uniform_reuse);
@@ -182,6 +223,44 @@ TEST_F(WorldGridTest, RandomStepsKeepTheBooksAndMatchARebuild) {
     for (const std::uint16_t t : world.state().grid.indirection()) {
         ASSERT_EQ(t, indirection_empty);
     }
+}
+
+TEST_F(WorldGridTest, MemoryIsFlatOverThousandsOfFrames) {
+    const WorldVolumeSettings s = test_world();
+    FogWorld world(s);
+    std::vector<FogInstanceId> ids;
+    std::vector<glm::vec3> base;
+    for (int i = 0; i < 12; ++i) {
+        const glm::vec3 p(-1600.0f + 280.0f * float(i), 300.0f + 40.0f * float(i % 3),
+                          -1200.0f + 200.0f * float(i % 5));
+        ids.push_back(world.spawn(desc(i % 2 ? small_ : shell_, p)));
+        base.push_back(p);
+    }
+    // 3 instances a frame swing to and fro over 300 m (a period of 628 frames), the camera
+    // circles (3142 frames): the structures settle at their largest frame's need (measured:
+    // by frame 2000, as the cache's resident tiles reach all those the instances read), then
+    // stay there.
+    std::uint64_t settled = 0;
+    for (int frame = 0; frame < 5000; ++frame) {
+        for (int k = 0; k < 3; ++k) {
+            const std::size_t i = std::size_t(frame * 3 + k) % ids.size();
+            const float t = 0.01f * float(frame);
+            world.move(ids[i], base[i] + glm::vec3(150.0f * std::sin(t + float(i)), 0.0f, 0.0f),
+                       glm::quat(1, 0, 0, 0), 1.0f);
+        }
+        const float a = 0.002f * float(frame);
+        world.update(glm::vec3(1500.0f * std::cos(a), 400.0f, 1500.0f * std::sin(a)));
+        world.state().cache.wait_idle();
+        if (frame == 2500) settled = world.stats().cpu_bytes;
+    }
+    const FogWorldStats st = world.stats();
+    std::printf("memory over 5000 frames: %llu bytes at frame 2500, %llu at 5000\n",
+                static_cast<unsigned long long>(settled),
+                static_cast<unsigned long long>(st.cpu_bytes));
+    // Nothing grows once settled: the same bytes (capacities never shrink, and a growth would
+    // be a leak of the frame's working space).
+    EXPECT_EQ(st.cpu_bytes, settled);
+    EXPECT_LE(st.cache_resident_bytes, s.model_cache_bytes);
 }
 
 TEST_F(WorldGridTest, IdenticalUniformCellsShareOneSlot) {
