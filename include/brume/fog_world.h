@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,10 @@ public:
     // instance. `where` names it in errors (a scene file's "media.fog_instances[3]"); empty:
     // "fog instance spawn (model <path>)".
     FogInstanceId spawn(const FogInstanceDesc& desc, const std::string& where = {});
+    // Every instance or none (a scene's Scene::media.fog_instances): the i-th is named
+    // "<where>[i]" in errors, and a refusal removes those spawned before it.
+    std::vector<FogInstanceId> spawn_all(std::span<const FogInstanceDesc> descs,
+                                         const std::string& where = "media.fog_instances");
     void move(FogInstanceId id, glm::vec3 position, glm::quat rotation, float scale);
     void set_material(FogInstanceId id, const FogMaterial& material);
     void remove(FogInstanceId id);

@@ -59,6 +59,20 @@ FogInstanceId FogWorld::spawn(const FogInstanceDesc& desc, const std::string& wh
     return id;
 }
 
+std::vector<FogInstanceId> FogWorld::spawn_all(std::span<const FogInstanceDesc> descs,
+                                               const std::string& where) {
+    std::vector<FogInstanceId> ids;
+    ids.reserve(descs.size());
+    try {
+        for (std::size_t i = 0; i < descs.size(); ++i)
+            ids.push_back(spawn(descs[i], where + "[" + std::to_string(i) + "]"));
+    } catch (...) {
+        for (const FogInstanceId id : ids) remove(id);
+        throw;
+    }
+    return ids;
+}
+
 void FogWorld::move(FogInstanceId id, glm::vec3 position, glm::quat rotation, float scale) {
     state_->grid.apply(state_->instances.move(id, position, rotation, scale));
 }

@@ -382,7 +382,21 @@ void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTil
                     payloads_.push_back(p);
                     new_loads += p != nullptr && !cache.listed(k) ? 1u : 0u;
                 }
-                if (!ready) continue;
+                if (!ready) {
+                    // More than the cache holds at once can never be resident together.
+                    const std::uint64_t room =
+                        cache.settings().byte_budget / sizeof(voxel::TilePayload);
+                    if (needed_.size() > room && !warned_oversize_ && warn_) {
+                        warned_oversize_ = true;
+                        warn_(fmt::format(
+                            "world volume: cell ({}, {}, {}) reads {} compressed model tiles, "
+                            "more than the model tile cache holds ({}, "
+                            "WorldVolumeSettings::model_cache_bytes): it keeps its old content "
+                            "(an instance scaled far down?) (said once)",
+                            cell_at(c).x, cell_at(c).y, cell_at(c).z, needed_.size(), room));
+                    }
+                    continue;
+                }
                 if (!out.writes.empty() && out.loads.size() + new_loads > max_loads) continue;
                 std::uint16_t slot = 0;
                 if (!slot_to_write(c, distance, camera, slot)) continue;

@@ -157,7 +157,7 @@ private:
     std::vector<UniformKey> slot_key_;  // shared slots: their key
     std::unordered_map<UniformKey, Shared, UniformKeyHash> shared_;
     std::uint32_t own_tiles_ = 0, uniform_cells_ = 0;
-    bool warned_full_ = false;
+    bool warned_full_ = false, warned_oversize_ = false;
 
     std::vector<std::uint32_t> dirty_;  // each dirty cell once
     // Per-frame working space, reused.

@@ -188,6 +188,20 @@ TEST_F(FogWorldTest, RefusedChangesNameTheInstanceAndKeepItsState) {
                 HasSubstr("camera_position: not finite"));
 }
 
+TEST_F(FogWorldTest, ASceneSpawnsWholeOrNotAtAll) {
+    FogWorld world(small_world());
+    std::vector<FogInstanceDesc> scene(3, desc());
+    scene[2].material.noise_strength = -1.0f;
+    EXPECT_THAT(error_message_of([&] { world.spawn_all(scene); }),
+                HasSubstr("media.fog_instances[2].material.noise_strength"));
+    EXPECT_EQ(world.stats().instances, 0u) << "the two before it were removed";
+    EXPECT_EQ(world.stats().models, 0u);
+    EXPECT_EQ(world.stats().dirty_cells, 48u) << "their cells were made dirty, to empty";
+    scene[2].material.noise_strength = 0.5f;
+    EXPECT_EQ(world.spawn_all(scene).size(), 3u);
+    EXPECT_EQ(world.stats().instances, 3u);
+}
+
 TEST_F(FogWorldTest, MoreInstancesThanTheLimitAreRefused) {
     FogWorld world(small_world());
     for (int i = 0; i < 4; ++i) world.spawn(desc());
