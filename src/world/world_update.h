@@ -58,7 +58,10 @@ struct TileWrite {
 struct WorldFrameUpdate {
     std::span<const ModelRecord> models;
     std::span<const InstanceRecord> instances;
-    std::vector<ModelTileLoad> loads;  // before the writes, at most the cache's budget
+    // Every compressed model tile this frame's writes read, each once (a GPU atlas that holds
+    // one already skips it), before the writes: at most model_tile_loads_per_frame, except
+    // that the frame's first write may need more alone. Payloads live until the next update.
+    std::vector<ModelTileLoad> loads;
     std::vector<TileWrite> writes;     // at most tile_updates_per_frame, nearest the camera first
     // The whole indirection (cells.x * cells.y * cells.z texels, x fastest, then y, then z),
     // to upload when `indirection_changed`.
