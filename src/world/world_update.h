@@ -62,7 +62,7 @@ struct WorldFrameUpdate {
     // one already skips it), before the writes: at most model_tile_loads_per_frame, except
     // that the frame's first write may need more alone. Payloads live until the next update.
     std::vector<ModelTileLoad> loads;
-    std::vector<TileWrite> writes;     // at most tile_updates_per_frame, nearest the camera first
+    std::vector<TileWrite> writes;  // at most tile_updates_per_frame, nearest the camera first
     // The whole indirection (cells.x * cells.y * cells.z texels, x fastest, then y, then z),
     // to upload when `indirection_changed`.
     std::span<const std::uint16_t> indirection;
