@@ -85,8 +85,9 @@ public:
     // Everything dirty again (tests; a device lost by the GPU side).
     void mark_all_dirty();
 
-    // The frame: fills `out`'s loads, writes and indirection (models and instances are the
-    // caller's). Work is O(dirty cells examined), nothing when nothing changed.
+    // The frame, after the cache's begin_frame(): fills `out`'s loads, writes and indirection
+    // (models and instances are the caller's). Linear in the dirty cells to pick the nearest,
+    // then in those examined (at most 8 per write of the budget); nothing when nothing changed.
     void update(glm::vec3 camera, const FogInstances& instances, ModelTileCache& cache,
                 WorldFrameUpdate& out);
 
