@@ -161,6 +161,7 @@ TEST_F(ModelTileCacheTest, AFrameNeverWaitsForALoad) {
     for (std::uint64_t t = 0; t < 8; ++t) EXPECT_NE(cache.request(m, t), nullptr);
     EXPECT_EQ(cache.counters().misses, 8u);
     EXPECT_EQ(cache.counters().loads, 8u);
+    cache.set_load_hook({});  // the hook's mutex goes before the cache
 }
 
 TEST_F(ModelTileCacheTest, ShutsDownWithLoadsInFlight) {

@@ -476,6 +476,8 @@ TEST_F(WorldGridTest, ACellIsWrittenOnlyWithItsModelTilesResident) {
     EXPECT_EQ(world.stats().dirty_cells, 0u);
     EXPECT_EQ(world.stats().own_tiles, 64u);
     EXPECT_EQ(loaded_ever.size(), 8u) << "the model's 8 compressed tiles";
+    cache.wait_idle();
+    cache.set_load_hook({});  // the hook's mutex goes before the world
 }
 
 TEST_F(WorldGridTest, InstancesOutsideTheWorldAreClippedWithOneWarning) {
