@@ -15,6 +15,12 @@ void check_world_settings(const WorldVolumeSettings& s, const char* where) {
         if (s.cells[a] == 0 || s.cells[a] > max_cells_per_axis)
             throw Error(fmt::format("{}.cells: {} x {} x {}: each axis must be 1 to {}", where,
                                     s.cells.x, s.cells.y, s.cells.z, max_cells_per_axis));
+    const std::uint64_t cells = std::uint64_t(s.cells.x) * s.cells.y * s.cells.z;
+    if (cells > max_cells)
+        throw Error(
+            fmt::format("{}.cells: {} x {} x {} = {} cells: at most {} (the CPU grid "
+                        "holds ~40 bytes a cell)",
+                        where, s.cells.x, s.cells.y, s.cells.z, cells, max_cells));
     if (!(s.cell_size_m > 0.0f) || !std::isfinite(s.cell_size_m))
         throw Error(
             fmt::format("{}.cell_size_m: {}: must be finite and > 0", where, s.cell_size_m));

@@ -15,11 +15,14 @@ inline constexpr std::uint32_t max_atlas_tiles = 32767u;
 // Cells along an axis: the indirection is a 3D image, and 1024 cells of even 1 m are a
 // square kilometre of fog per layer.
 inline constexpr std::uint32_t max_cells_per_axis = 1024u;
+// Cells in all: the CPU grid holds about 40 bytes a cell besides the indirection's 2 (the
+// talk's 43 x 13 x 43 is 24,037), so 2^22 cells are ~170 MiB, not the 40 GiB of 1024^3.
+inline constexpr std::uint64_t max_cells = 1ull << 22;
 
 // Throws brume::Error naming `where`.field and the reason for settings a world cannot use:
-// zero or oversized grids, a non-finite or non-positive cell size or origin, an atlas of 0
-// or more than max_atlas_tiles tiles, a zero update budget or instance limit, no model tile
-// loads a frame or a model cache smaller than two frames of them.
+// zero or oversized grids (an axis or the whole), a non-finite or non-positive cell size or origin,
+// an atlas of 0 or more than max_atlas_tiles tiles, a zero update budget or instance limit, no
+// model tile loads a frame or a model cache smaller than two frames of them.
 void check_world_settings(const WorldVolumeSettings& settings, const char* where);
 
 // Voxels along a cell's edge (one tile of 16^3 texels spans 15 voxels) and their size.

@@ -217,6 +217,8 @@ TEST_F(FogWorldTest, SettingsItCannotUseAreRefused) {
         EXPECT_THAT(error_message_of([&] { FogWorld w(s); }), HasSubstr(expected));
     };
     refused([](WorldVolumeSettings& s) { s.cells.y = 0; }, "world.cells");
+    refused([](WorldVolumeSettings& s) { s.cells = glm::uvec3(1024u); },
+            "world.cells: 1024 x 1024 x 1024 = 1073741824 cells: at most 4194304");
     refused([](WorldVolumeSettings& s) { s.atlas_tiles = 40000; }, "world.atlas_tiles");
     refused([](WorldVolumeSettings& s) { s.cell_size_m = k_nan; }, "world.cell_size_m");
     refused([](WorldVolumeSettings& s) { s.model_tile_loads_per_frame = 0; },
