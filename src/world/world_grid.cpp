@@ -313,7 +313,8 @@ void WorldGrid::update(glm::vec3 camera, const FogInstances& instances, ModelTil
         for (const std::uint32_t c : dirty_) order_.emplace_back(distance_to(c, camera), c);
         const std::uint32_t max_writes = settings_.tile_updates_per_frame;
         const std::uint32_t max_loads = settings_.model_tile_loads_per_frame;
-        const std::uint32_t max_examined = k_examined_per_write * max_writes;
+        const std::uint32_t max_examined = std::uint32_t(std::min<std::uint64_t>(
+            std::uint64_t(k_examined_per_write) * max_writes, cells_.size()));
         // Only the nearest max_examined can be examined: those in order, the rest left as they
         // are (linear in the dirty cells, not n log n).
         if (order_.size() > max_examined) {
