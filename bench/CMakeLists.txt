@@ -30,3 +30,8 @@ target_include_directories(brume_bc_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PR
 add_executable(brume_world_gpu_bench world_gpu_bench.cpp)
 target_link_libraries(brume_world_gpu_bench PRIVATE brume brume_warnings fmt::fmt)
 target_include_directories(brume_world_gpu_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+# The world volume's CPU update per frame with 1000 instances, static and 10 moving
+# (bench/world_bench.cpp): CPU only, no Vulkan device.
+add_executable(brume_world_bench world_bench.cpp)
+target_link_libraries(brume_world_bench PRIVATE brume_world brume_assets brume_warnings benchmark::benchmark)
+target_include_directories(brume_world_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)

@@ -6,6 +6,7 @@
 
 #include "brume/error.h"
 #include "shared/fog_tile.h"
+#include "voxel/fog_model_file.h"
 
 namespace brume::world {
 
@@ -14,6 +15,12 @@ void check_world_settings(const WorldVolumeSettings& s, const char* where) {
         if (s.cells[a] == 0 || s.cells[a] > max_cells_per_axis)
             throw Error(fmt::format("{}.cells: {} x {} x {}: each axis must be 1 to {}", where,
                                     s.cells.x, s.cells.y, s.cells.z, max_cells_per_axis));
+    const std::uint64_t cells = std::uint64_t(s.cells.x) * s.cells.y * s.cells.z;
+    if (cells > max_cells)
+        throw Error(
+            fmt::format("{}.cells: {} x {} x {} = {} cells: at most {} (the CPU grid "
+                        "holds ~40 bytes a cell)",
+                        where, s.cells.x, s.cells.y, s.cells.z, cells, max_cells));
     if (!(s.cell_size_m > 0.0f) || !std::isfinite(s.cell_size_m))
         throw Error(
             fmt::format("{}.cell_size_m: {}: must be finite and > 0", where, s.cell_size_m));
@@ -30,6 +37,19 @@ void check_world_settings(const WorldVolumeSettings& s, const char* where) {
             fmt::format("{}.tile_updates_per_frame: 0: no tile could ever be written", where));
     if (s.max_instances == 0)
         throw Error(fmt::format("{}.max_instances: 0: no instance could be placed", where));
+    if (s.model_tile_loads_per_frame == 0)
+        throw Error(fmt::format(
+            "{}.model_tile_loads_per_frame: 0: no cell that needs a model tile could be written",
+            where));
+    // A frame's loads stay resident until the GPU side has copied them, and the ones arriving
+    // for the next frame must fit beside them, or tiles would be dropped before their use.
+    const std::uint64_t least = 2ull * s.model_tile_loads_per_frame * voxel::FOG_TILE_PAYLOAD_BYTES;
+    if (s.model_cache_bytes < least)
+        throw Error(
+            fmt::format("{}.model_cache_bytes: {}: must be at least {} (two frames of "
+                        "model_tile_loads_per_frame = {} tiles of {} bytes)",
+                        where, s.model_cache_bytes, least, s.model_tile_loads_per_frame,
+                        voxel::FOG_TILE_PAYLOAD_BYTES));
 }
 
 float world_voxel_size(const WorldVolumeSettings& s) {

@@ -27,6 +27,9 @@ struct ModelRecord {
     std::uint32_t index = 0;
     const voxel::FogModelHeader* header = nullptr;
     const std::vector<voxel::TileEntry>* tiles = nullptr;
+    // Changes each time the index is given to another model (header null while free): a GPU
+    // cache keyed by (index, tile) drops what it holds of an index whose generation changed.
+    std::uint32_t generation = 0;
 };
 
 // A compressed model tile the GPU model atlas must hold before a tile write that needs it.
@@ -55,8 +58,11 @@ struct TileWrite {
 struct WorldFrameUpdate {
     std::span<const ModelRecord> models;
     std::span<const InstanceRecord> instances;
-    std::vector<ModelTileLoad> loads;  // before the writes, at most the cache's budget
-    std::vector<TileWrite> writes;     // at most tile_updates_per_frame, nearest the camera first
+    // Every compressed model tile this frame's writes read, each once (a GPU atlas that holds
+    // one already skips it), before the writes: at most model_tile_loads_per_frame, except
+    // that the frame's first write may need more alone. Payloads live until the next update.
+    std::vector<ModelTileLoad> loads;
+    std::vector<TileWrite> writes;  // at most tile_updates_per_frame, nearest the camera first
     // The whole indirection (cells.x * cells.y * cells.z texels, x fastest, then y, then z),
     // to upload when `indirection_changed`.
     std::span<const std::uint16_t> indirection;
