@@ -43,7 +43,7 @@ target_link_libraries(brume_composite PUBLIC brume_core PRIVATE fmt::fmt)
 brume_folder_library(brume_shadow shadow)
 target_link_libraries(brume_shadow PUBLIC brume_core PRIVATE fmt::fmt)
 brume_folder_library(brume_context context)
-target_link_libraries(brume_context PUBLIC brume_composite brume_shadow brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
+target_link_libraries(brume_context PUBLIC brume_composite brume_shadow brume_world brume_froxel brume_atmosphere brume_core PRIVATE fmt::fmt)
 # Voxel fog: the baked model format (read by tile), tile layout and block decoding.
 brume_folder_library(brume_voxel voxel)
 target_link_libraries(brume_voxel PUBLIC brume_core PRIVATE fmt::fmt)

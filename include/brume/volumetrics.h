@@ -20,6 +20,7 @@
 #include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
 
+#include "brume/fog_world.h"
 #include "brume/gpu.h"
 #include "brume/gpu_resources.h"
 #include "brume/gpu_timer.h"
@@ -73,6 +74,9 @@ struct VolumetricsDesc {
     // on the context's queue.
     std::uint32_t frames_in_flight = 3;
     ShadowVolumeDesc shadow_volume;
+    // The world volume's grid and budgets (brume/fog_world.h; the talk's by default), used
+    // when the engine first asks for fog_world().
+    WorldVolumeSettings world;
 };
 
 // The engine's camera. Vulkan clip space (x right, y down, depth in [0, 1]), a right-handed
@@ -227,6 +231,14 @@ public:
     // surfaces. record() with the same frame (the same frame_number) then goes on from there;
     // without this call, record() does it itself.
     VolumetricShadow record_volumetric_shadow(const VolumetricsFrame& frame);
+
+    // The world volume's voxel fog: the fog model instances a game spawns, moves and removes
+    // between frames (brume/fog_world.h). Created, with its GPU atlas, on the first call (from
+    // VolumetricsDesc::world, checked then: brume::Error naming the field); each recorded
+    // frame then brings the world volume up to date around the camera. Its voxel fog shadows
+    // the primary light through the volumetric shadow volume.
+    FogWorld& fog_world();
+    bool has_fog_world() const;
 
     // The next frame uses no history, as after frame.camera_cut.
     void reset_history();

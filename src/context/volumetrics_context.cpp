@@ -335,8 +335,20 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         s.froxels->prepare(rec, f);
     }
 
+    // The world volume: this frame's tile writes nearest the camera, their model tiles and
+    // the indirection (its CPU side decides, the pass composites and compresses on the GPU).
+    if (s.world) {
+        const world::WorldFrameUpdate& update = s.world->update(camera.position);
+        s.world_pass->record(rec, update);
+        s.world_inputs.constants = s.world_atlas->constants();
+        s.world_inputs.indirection = &s.world_atlas->indirection();
+        s.world_inputs.density = &s.world_atlas->density_layer();
+        s.world_inputs.changed = !update.writes.empty() || update.indirection_changed;
+    }
+
     // The volumetric shadow volume: the cascades' light through this frame's fog volumes
-    // (as the froxel volume uploaded them), around the camera.
+    // (as the froxel volume uploaded them) and the world volume's voxel fog, around the
+    // camera.
     shadow::ShadowVolumeFrame sf;
     sf.camera_position = camera.position;
     sf.light_direction = glm::vec3(s.sky.cascade_light);
@@ -345,6 +357,7 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         sf.fog_volumes = s.froxels->frame_fog_volumes();
         sf.density = &s.froxels->density_buffer();
     }
+    if (s.world && s.options.volumetric_shadow) sf.world = &s.world_inputs;
     sf.jitter_index = frame.clock.jitter_index;
     sf.history_valid = !cut;
     s.shadow_volume->record(rec, sf);
@@ -391,6 +404,24 @@ void VolumetricsContext::record(const VolumetricsFrame& frame) {
         if (image)
             rec.release_to_host(*image, frame.final_layout, frame.final_stages, frame.final_access);
     s.last_frame_number = frame.clock.frame_number;
+}
+
+FogWorld& VolumetricsContext::fog_world() {
+    VolumetricsState& s = *state_;
+    if (!s.world) {
+        // The GPU side first: it checks the settings as the CPU side does, and a failure
+        // leaves no half-made world behind.
+        auto atlas = std::make_unique<world::WorldAtlas>(*s.context, *s.ring, s.desc.world);
+        auto pass = std::make_unique<world::TileUpdatePass>(*s.context, *s.ring, *atlas);
+        s.world = std::make_unique<FogWorld>(s.desc.world);
+        s.world_atlas = std::move(atlas);
+        s.world_pass = std::move(pass);
+    }
+    return *s.world;
+}
+
+bool VolumetricsContext::has_fog_world() const {
+    return state_->world != nullptr;
 }
 
 void VolumetricsContext::reset_history() {

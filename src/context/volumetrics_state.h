@@ -16,6 +16,8 @@
 #include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
 #include "shadow/shadow_volume.h"
+#include "world/tile_update_pass.h"
+#include "world/world_atlas.h"
 #include "shared/depth_convention.h"
 
 namespace brume {
@@ -57,6 +59,12 @@ struct VolumetricsState {
     std::unique_ptr<froxel::FroxelVolume> froxels;
     // Created with the context (its settings are the description's).
     std::unique_ptr<shadow::ShadowVolume> shadow_volume;
+    // The world volume: its CPU side (the engine's instances), its GPU atlas and the pass
+    // that writes it; created by the first fog_world().
+    std::unique_ptr<FogWorld> world;
+    std::unique_ptr<world::WorldAtlas> world_atlas;
+    std::unique_ptr<world::TileUpdatePass> world_pass;
+    shadow::ShadowWorldInputs world_inputs;
 
     // The atmosphere, sun and moon the tables were built for.
     AtmosphereDesc atmosphere;

@@ -98,6 +98,11 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     desc.depth_format = VK_FORMAT_R32_SFLOAT;
     desc.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
     s.volumetrics = VolumetricsContext::create(desc);
+    // The scene's voxel fog: its fog model instances placed in the context's world volume
+    // (all or none; each named by the file and its index on error).
+    if (!scene.media.fog_instances.empty())
+        s.volumetrics->fog_world().spawn_all(scene.media.fog_instances,
+                                             scene.source + ": media.fog_instances");
     s.fog_volumes = scene.media.volumes;
     for (std::size_t i = 0; i < s.fog_volumes.size(); ++i)
         validate(s.fog_volumes[i], fmt::format("{}: fog volume {}", scene.source, i));

@@ -1,13 +1,21 @@
 // The shadow volume sweeps the world volume's voxel fog: the swept optical depth along the
 // light against the exact optical depth of the same decoded field (WorldVolumeField, the
 // reference renderer's definition of voxel fog), and a world that changes restarts the mean.
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <thread>
 #include <cstdio>
 #include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "assets/fog_model_writer.h"
+#include "brume/host_scene.h"
+#include "context/volumetrics_state.h"
+#include "demo/host_reference.h"
 #include "io/gpu_readback.h"
 #include "shadow/shadow_volume.h"
 #include "world/world_gpu_rig.h"
@@ -117,6 +125,141 @@ TEST_F(ShadowWorld, SweptVoxelFogMatchesTheFieldsOpticalDepth) {
     // A frame that writes tiles restarts the mean: the world changed under the history.
     sweep(8, true);
     EXPECT_EQ(volume.accumulated_frames(), 1u);
+}
+
+}  // namespace brume
+
+namespace brume {
+namespace {
+
+std::vector<std::uint8_t> read_blocks(gpu::Context& ctx, gpu::Image& image,
+                                      std::uint32_t bytes_per_block) {
+    const auto& d = image.desc();
+    const std::uint64_t bytes =
+        std::uint64_t(d.width / 4) * (d.height / 4) * d.depth * bytes_per_block;
+    gpu::Buffer out =
+        gpu::Buffer::create(ctx, "world blocks readback", bytes, 0, gpu::MemoryUse::readback);
+    test::submit_and_wait([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(ctx, cmd);
+        rec.copy_image_to_buffer(image, out);
+        rec.make_host_visible(out);
+    });
+    std::vector<std::uint8_t> v(bytes);
+    std::memcpy(v.data(), out.mapped(), bytes);
+    return v;
+}
+
+}  // namespace
+
+// A scene's fog model instance, placed by the demo host in the context's world volume,
+// shadows the ground through the shadow volume in real frames: once the world is written
+// (its model tiles load on a thread, so the first frames may wait) and 8 more frames have
+// accumulated, the host's sun-visibility AOV on the ground matches exp(-tau) of the field the
+// context's atlas holds (read back, decoded), up to the sampler's bound along the path (as
+// above), the shadow volume's trilinear interpolation across the light (h^2 / 8 of tau's
+// second derivative per axis, the soft blob's shadow is smooth), the 8-frame lattice (0.02)
+// and the AOV's half float.
+TEST_F(ShadowWorld, AScenesVoxelFogShadowsTheGround) {
+    const std::filesystem::path folder =
+        std::filesystem::temp_directory_path() / "brume-shadow-world";
+    std::filesystem::create_directories(folder);
+    const std::string model_path = (folder / "blob.brumefog").string();
+    assets::write_fog_model(model_path,
+                            test::bake_recipe_text(test::soft_sphere_recipe(45.0), 8.0).model);
+    Scene s;
+    s.source = "<voxel fog shadow>";
+    s.geometry.terrain.enabled = false;
+    SdfPrimitive ground;
+    ground.center = {0.0f, -1.0f, 0.0f};
+    ground.half_extents = {400.0f, 1.0f, 400.0f};
+    ground.radius_m = 0.0f;
+    ground.albedo = glm::vec3(0.5f);
+    s.geometry.primitives = {ground};
+    s.camera.position = {0.0f, 300.0f, 0.001f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.camera.fov_y_deg = 50.0f;
+    s.sun.direction = glm::normalize(glm::vec3(0.3f, 0.8f, 0.2f));
+    s.sky_luminance = glm::vec3(0.0f);
+    s.quality = Quality::low;
+    FogInstanceDesc blob;
+    blob.model = model_path;
+    blob.position = {0.0f, 80.0f, 0.0f};
+    blob.material.extinction_per_m = 0.02f;
+    s.media.fog_instances = {blob};
+    HostScene host(ctx(), s, 64, 64);
+    VolumetricsContext& vc = *host.state().volumetrics;
+    ASSERT_TRUE(vc.has_fog_world());
+    std::uint32_t frame = 0;
+    for (; frame < 200; ++frame) {
+        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
+        const FogWorldStats st = vc.fog_world().stats();
+        if (st.dirty_cells == 0 && st.own_tiles + st.uniform_cells > 0) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_LT(frame, 200u) << "the world was never written";
+    for (std::uint32_t i = 1; i <= 8; ++i)
+        test::submit_and_wait(
+            [&](VkCommandBuffer cmd) { host.record_frame(cmd, frame + i, nullptr); });
+    ASSERT_GE(vc.state().shadow_volume->accumulated_frames(), 8u);
+
+    world::WorldAtlas& atlas = *vc.state().world_atlas;
+    const std::vector<std::uint16_t> indirection(
+        vc.fog_world().update(s.camera.position).indirection.begin(),
+        vc.fog_world().update(s.camera.position).indirection.end());
+    const world::WorldVolumeField field(
+        atlas.constants(), indirection,
+        world::decode_world_layers(atlas.atlas_tiles(),
+                                   read_blocks(ctx(), atlas.distance_layer(), 8),
+                                   read_blocks(ctx(), atlas.density_layer(), 16),
+                                   read_blocks(ctx(), atlas.material_layer(), 16)));
+    const io::ImageR32F vis = io::read_image_channel(ctx(), host.sun_visibility());
+    const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host.depth());
+    shd::HostCpuEvaluator e;
+    e.frame = host.state().constants;
+    const glm::dvec3 l(s.sun.direction);
+    const glm::dvec3 a = glm::normalize(glm::cross(l, glm::dvec3(0.0, 1.0, 0.0)));
+    const glm::dvec3 b = glm::cross(l, a);
+    const double voxel = vc.state().shadow_volume->constants().axis_u.w;
+    const double k_code_range = std::log(double(shd::WORLD_K_MAX) / double(shd::WORLD_K_MIN));
+    auto tau_at = [&](const glm::dvec3& p) { return field.optical_depth(p, l, 0.0, 1.0e4); };
+    double worst = 0.0, darkest = 0.0;
+    std::size_t compared = 0, shadowed = 0;
+    for (std::uint32_t y = 0; y < 64; ++y)
+        for (std::uint32_t x = 0; x < 64; ++x) {
+            glm::vec3 o, dir;
+            e.camera_ray(glm::vec2(x, y), o, dir);
+            const float view_depth = e.frame.camera_position.w / depth.at(x, y)[0];
+            const glm::dvec3 p = glm::dvec3(
+                o + dir * (view_depth / glm::dot(dir, glm::vec3(e.frame.camera_forward))));
+            const double tau = tau_at(p);
+            // The shadow volume's trilinear interpolation between voxel centres across the
+            // light: at most h^2 / 8 of tau's second derivative along each axis.
+            double allowed = 0.02;
+            for (const glm::dvec3& axis : {a, b})
+                allowed += 0.125 * std::abs(tau_at(p + axis * voxel) + tau_at(p - axis * voxel) -
+                                            2.0 * tau);
+            for (double t = 0.5; t < 400.0; t += 1.0) {
+                world::WorldVolumeField::Footprint fp;
+                const shd::WorldFogSample w = field.sample(glm::vec3(p + l * t), fp);
+                if (!fp.filtered || !(w.density > 0.0f)) continue;
+                const double du = 1.0 / 255.0 + 3.0 / 256.0 * (fp.field_hi.y - fp.field_lo.y);
+                const double dk = 1.0 / 255.0 + 3.0 / 256.0 * (fp.field_hi.z - fp.field_lo.z);
+                allowed += double(w.extinction / w.density) * shd::WORLD_DENSITY_MAX * du +
+                           double(w.extinction) * k_code_range * dk;
+            }
+            const double want = std::exp(-tau);
+            worst =
+                std::max(worst, std::abs(double(vis.at(x, y)) - want) / (allowed * want + 4.9e-4));
+            ++compared;
+            if (tau > 0.3) ++shadowed;
+            darkest = std::max(darkest, tau);
+        }
+    std::printf(
+        "voxel fog on the ground: %zu pixels compared, %zu in shadow (tau up to %.2f), "
+        "worst %.2f of the bound\n",
+        compared, shadowed, darkest, worst);
+    EXPECT_GT(shadowed, 50u) << "the blob must shadow part of the view";
+    EXPECT_LT(worst, 1.0);
 }
 
 }  // namespace brume
