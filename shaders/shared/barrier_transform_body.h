@@ -1,0 +1,113 @@
+// The barrier's hierarchical distance transform (after [Cuntz07], "Fast Hierarchical 3D
+// Distance Transforms on the GPU", Cuntz and Kolb 2007), one function per pass and voxel:
+//   reduce     the site pyramid: a level-k voxel keeps, of each set, the site among its 8
+//              children nearest its centre (levels 1 .. K, level K BARRIER_COARSEST voxels
+//              along an edge); level-k sites are level-(k-1) sites, so every candidate
+//              below is a real voxel of its set;
+//   coarse     at level K, an exact search over all of the level's sites;
+//   refine     from level K - 1 down to 0, a voxel takes the nearest of the sites its
+//              coarser parent and the parent's 26 neighbours found and of its own level's
+//              sites in its 3^3 neighbourhood, then looks again, set by set, at its own
+//              level's sites around the site so found;
+//   jump flood one jump-flooding pass (Rong and Tan 2006) of step 1 over level 0: the
+//              nearest of the sites found by the voxel and its 26 neighbours.
+// Candidates are offered in one fixed order (z outermost, x innermost) and ties keep the
+// first, so the GPU and the CPU twin choose the same sites. Distances are to voxel centres,
+// exact in float (shared/barrier.h); every site offered is a real voxel of its set, so the
+// transform never reports a distance below the exact one.
+//
+// A function *body* header (no include guard, no namespace). Before including it, each side
+// defines:
+//   uvec4 br_barrier_sites_in(ivec3 q);    the sites of the level a pass builds on
+//   uvec4 br_barrier_nearest_in(ivec3 q);  the nearest sites found at the level below
+//                                          (refine: level k + 1; jump flood: level 0)
+
+bool barrier_inside_level(ivec3 q, uint edge) {
+    return q.x >= 0 && q.y >= 0 && q.z >= 0 && q.x < int(edge) && q.y < int(edge) &&
+           q.z < int(edge);
+}
+
+// Level k's sites of voxel q, from level k - 1's (br_barrier_sites_in).
+uvec4 barrier_reduce_voxel(uvec3 q, uint k) {
+    vec3 centre = barrier_level_centre(q, k);
+    uvec4 best = uvec4(BARRIER_NO_SITE);
+    vec4 d2 = vec4(BARRIER_FAR2);
+    for (int c = 0; c < 8; ++c) {
+        ivec3 child = ivec3(q) * 2 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+        barrier_keep_nearest(centre, br_barrier_sites_in(child), best, d2);
+    }
+    return best;
+}
+
+// The nearest of all of level k's sites (an edge of `edge` voxels) to voxel q's centre.
+uvec4 barrier_coarse_voxel(uvec3 q, uint k, uint edge) {
+    vec3 centre = barrier_level_centre(q, k);
+    uvec4 best = uvec4(BARRIER_NO_SITE);
+    vec4 d2 = vec4(BARRIER_FAR2);
+    for (int z = 0; z < int(edge); ++z)
+        for (int y = 0; y < int(edge); ++y)
+            for (int x = 0; x < int(edge); ++x)
+                barrier_keep_nearest(centre, br_barrier_sites_in(ivec3(x, y, z)), best, d2);
+    return best;
+}
+
+// Voxel q of level k (edge `edge`) from the nearest sites of level k + 1 (edge
+// `coarser_edge`) and level k's own sites: first the nearest of what the parent and its 26
+// neighbours found and of the sites around q; then, per set, level k's sites in the 3^3
+// voxels around the one holding that site, which sample the same surface twice as densely
+// as the coarser level did (the site a coarser level found is only its block's
+// representative; the nearest site is near it, so that is where to look).
+uvec4 barrier_refine_voxel(uvec3 q, uint k, uint edge, uint coarser_edge) {
+    vec3 centre = barrier_level_centre(q, k);
+    uvec4 best = uvec4(BARRIER_NO_SITE);
+    vec4 d2 = vec4(BARRIER_FAR2);
+    ivec3 parent = ivec3(q / 2u);
+    for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                ivec3 p = parent + ivec3(dx, dy, dz);
+                if (barrier_inside_level(p, coarser_edge))
+                    barrier_keep_nearest(centre, br_barrier_nearest_in(p), best, d2);
+            }
+    for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                ivec3 n = ivec3(q) + ivec3(dx, dy, dz);
+                if (barrier_inside_level(n, edge))
+                    barrier_keep_nearest(centre, br_barrier_sites_in(n), best, d2);
+            }
+    uvec4 found = best;
+    for (int lane = 0; lane < 4; ++lane) {
+        if (found[lane] == BARRIER_NO_SITE) continue;
+        ivec3 block = ivec3(barrier_unpack_site(found[lane]) >> uvec3(k));
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    ivec3 n = block + ivec3(dx, dy, dz);
+                    if (!barrier_inside_level(n, edge)) continue;
+                    uint site = br_barrier_sites_in(n)[lane];
+                    float s2 = barrier_site_distance2(centre, site);
+                    if (s2 < d2[lane]) {
+                        d2[lane] = s2;
+                        best[lane] = site;
+                    }
+                }
+    }
+    return best;
+}
+
+// One jump-flooding pass of step `step` at level 0 (edge n); the squared distances of the
+// sites it keeps come back in d2.
+uvec4 barrier_jump_flood_voxel(uvec3 v, uint n, int step, BR_OUT(vec4) d2) {
+    vec3 centre = vec3(v);
+    uvec4 best = uvec4(BARRIER_NO_SITE);
+    d2 = vec4(BARRIER_FAR2);
+    for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                ivec3 u = ivec3(v) + ivec3(dx, dy, dz) * step;
+                if (barrier_inside_level(u, n))
+                    barrier_keep_nearest(centre, br_barrier_nearest_in(u), best, d2);
+            }
+    return best;
+}

@@ -1,0 +1,21 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Barrier coarse: at the coarsest level, each voxel's nearest sites by an exact search over
+// all of the level's (shared/barrier_transform_body.h).
+#include "shared/barrier.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(push_constant) uniform Push { BarrierLevelParams params; };
+layout(rgba32ui, set = 0, binding = 0) readonly uniform uimage3D sites;
+layout(rgba32ui, set = 0, binding = 1) writeonly uniform uimage3D nearest;
+
+uvec4 br_barrier_sites_in(ivec3 q) { return imageLoad(sites, q); }
+uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // the search starts here
+
+#include "shared/barrier_transform_body.h"
+
+void main() {
+    uvec3 q = gl_GlobalInvocationID;
+    if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
+    imageStore(nearest, ivec3(q), barrier_coarse_voxel(q, params.level.x, params.level.y));
+}

@@ -1,0 +1,21 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Barrier reduce, level 1: each voxel's sites from the classes of its 8 level-0 children
+// (shared/barrier_transform_body.h).
+#include "shared/barrier.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(push_constant) uniform Push { BarrierLevelParams params; };
+layout(r8ui, set = 0, binding = 0) readonly uniform uimage3D classes;
+layout(rgba32ui, set = 0, binding = 1) writeonly uniform uimage3D sites;
+
+uvec4 br_barrier_sites_in(ivec3 q) { return barrier_own_sites(imageLoad(classes, q).r, uvec3(q)); }
+uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // reduce finds none
+
+#include "shared/barrier_transform_body.h"
+
+void main() {
+    uvec3 q = gl_GlobalInvocationID;
+    if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
+    imageStore(sites, ivec3(q), barrier_reduce_voxel(q, params.level.x));
+}

@@ -1,0 +1,22 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Barrier refine, level 0: each voxel's nearest sites from its parent's neighbourhood at
+// level 1 and its neighbours' own (from their classes) (shared/barrier_transform_body.h).
+#include "shared/barrier.h"
+
+layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(push_constant) uniform Push { BarrierLevelParams params; };
+layout(r8ui, set = 0, binding = 0) readonly uniform uimage3D classes;
+layout(rgba32ui, set = 0, binding = 1) readonly uniform uimage3D coarser;
+layout(rgba32ui, set = 0, binding = 2) writeonly uniform uimage3D nearest;
+
+uvec4 br_barrier_sites_in(ivec3 q) { return barrier_own_sites(imageLoad(classes, q).r, uvec3(q)); }
+uvec4 br_barrier_nearest_in(ivec3 q) { return imageLoad(coarser, q); }
+
+#include "shared/barrier_transform_body.h"
+
+void main() {
+    uvec3 q = gl_GlobalInvocationID;
+    if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
+    imageStore(nearest, ivec3(q), barrier_refine_voxel(q, 0u, params.level.y, params.level.z));
+}
