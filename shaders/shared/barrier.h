@@ -37,6 +37,10 @@ BR_CONST float BARRIER_FAR2 = 1.0e15f;
 // The coarsest level of the hierarchy has this many voxels along an edge: an exact search
 // there costs 8^3 sites per voxel.
 BR_CONST uint BARRIER_COARSEST = 8u;
+// The refinement looks at the sites within this many voxels of its level around the site
+// found so far (5^3 voxels). Against the exact transform at 128^3: 1 gives a mean error of
+// 0.032 voxel on spheres, 2 gives 0.006 for about twice the propagation's cost.
+BR_CONST uint BARRIER_SITE_REACH = 2u;
 // The field's smallest and largest edges (powers of two): the hierarchy needs at least one
 // level above the coarsest, and the sites' 10-bit coordinates allow 1024; 256^3 is the
 // largest whose level-0 site image (16 B a voxel, 256 MiB) is reasonable.

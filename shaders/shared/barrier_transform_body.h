@@ -8,7 +8,7 @@
 //   refine     from level K - 1 down to 0, a voxel takes the nearest of the sites its
 //              coarser parent and the parent's 26 neighbours found and of its own level's
 //              sites in its 3^3 neighbourhood, then looks again, set by set, at its own
-//              level's sites around the site so found;
+//              level's sites in the 5^3 voxels around the site so found;
 //   jump flood one jump-flooding pass (Rong and Tan 2006) of step 1 over level 0: the
 //              nearest of the sites found by the voxel and its 26 neighbours.
 // Candidates are offered in one fixed order (z outermost, x innermost) and ties keep the
@@ -53,10 +53,11 @@ uvec4 barrier_coarse_voxel(uvec3 q, uint k, uint edge) {
 
 // Voxel q of level k (edge `edge`) from the nearest sites of level k + 1 (edge
 // `coarser_edge`) and level k's own sites: first the nearest of what the parent and its 26
-// neighbours found and of the sites around q; then, per set, level k's sites in the 3^3
-// voxels around the one holding that site, which sample the same surface twice as densely
-// as the coarser level did (the site a coarser level found is only its block's
-// representative; the nearest site is near it, so that is where to look).
+// neighbours found and of the sites around q; then, per set, level k's sites in the 5^3
+// voxels around the one holding that site (BARRIER_SITE_REACH), which sample the same
+// surface twice as densely as the coarser level did: the site a coarser level found is only
+// its block's representative, and the nearest site is near it, so that is where to look. A
+// set whose site is q itself (distance 0) needs no look.
 uvec4 barrier_refine_voxel(uvec3 q, uint k, uint edge, uint coarser_edge) {
     vec3 centre = barrier_level_centre(q, k);
     uvec4 best = uvec4(BARRIER_NO_SITE);
@@ -78,11 +79,12 @@ uvec4 barrier_refine_voxel(uvec3 q, uint k, uint edge, uint coarser_edge) {
             }
     uvec4 found = best;
     for (int lane = 0; lane < 4; ++lane) {
-        if (found[lane] == BARRIER_NO_SITE) continue;
+        if (found[lane] == BARRIER_NO_SITE || d2[lane] == 0.0f) continue;
         ivec3 block = ivec3(barrier_unpack_site(found[lane]) >> uvec3(k));
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
+        int reach = int(BARRIER_SITE_REACH);
+        for (int dz = -reach; dz <= reach; ++dz)
+            for (int dy = -reach; dy <= reach; ++dy)
+                for (int dx = -reach; dx <= reach; ++dx) {
                     ivec3 n = block + ivec3(dx, dy, dz);
                     if (!barrier_inside_level(n, edge)) continue;
                     uint site = br_barrier_sites_in(n)[lane];

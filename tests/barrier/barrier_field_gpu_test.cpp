@@ -13,19 +13,19 @@ namespace brume {
 namespace {
 
 // The error bounds against the exact transform, in voxels. The hierarchy keeps one site per
-// block and set; a refinement looks at its level's sites in the 3^3 blocks around the site
-// the coarser level found, so a nearer site is missed only where two parts of the fog lie at
-// nearly the same distance: the error is then the difference between two nearly equal
-// distances. On surfaces (spheres, sheets, walls) the CPU twin measures at most 0.83 voxel
-// at 64^3 and 0.9998 at 128^3: bound 1 voxel. Between isolated voxels a coarse level's
-// representative can hide a blob from a whole block: 0.83 at 64^3, 2.31 at 128^3: bound 2.5.
-// Means stay below 0.034 voxel (spheres at 128^3): bound 0.05. Jump flooding's own known
-// failures (Rong and Tan 2006: a site's Voronoi cell cut off by a thin cell) are repaired
-// here only between neighbours, and are inside these measured bounds.
+// block and set; a refinement looks at its level's sites around the site the coarser level
+// found (shared/barrier_transform_body.h), so a nearer site is missed only where two parts
+// of the fog lie at nearly the same distance: the error is then the difference between two
+// nearly equal distances. On surfaces (spheres, sheets, walls, terrain) the CPU twin
+// measures at most 0.73 voxel at 64^3 and 0.91 at 128^3: bound 1 voxel. Between isolated
+// voxels a coarse level's representative can hide a blob from a whole block: 0.28 at 64^3,
+// 1.73 at 128^3: bound 2. Means stay at or below 0.0061 voxel (spheres at 128^3): bound
+// 0.01. Jump flooding's own known failures (Rong and Tan 2006: a site's Voronoi cell cut off
+// by a thinner one) are repaired here only between neighbours and are within these bounds.
 float max_error_bound(const std::string& seed) {
-    return seed == "many small blobs" ? 2.5f : 1.0f;
+    return seed == "many small blobs" ? 2.0f : 1.0f;
 }
-constexpr float mean_error_bound = 0.05f;
+constexpr float mean_error_bound = 0.01f;
 
 struct FieldErrors {
     double max_exact = 0.0, mean_exact = 0.0;
