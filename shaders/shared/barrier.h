@@ -67,12 +67,13 @@ struct BarrierSeedParams {
 };
 BR_STATIC_ASSERT_SIZE(BarrierSeedParams, 96);
 
-// Push constants of the transform's passes (std430, 32 bytes).
+// Push constants of the transform's passes (std430, 48 bytes).
 struct BarrierLevelParams {
-    uvec4 level;  // x: level k (0 = the field's voxels); y: edge at k; z: edge at k + 1; w: N
-    vec4 field;   // x: voxel size (m) / range (m), voxels -> SNORM units; yzw: 0
+    uvec4 level;   // x: level k (0 = the field's voxels); y: edge at k; z: edge at k + 1; w: N
+    ivec4 origin;  // xyz: the box's voxel 0 as a world voxel index; w: 0
+    vec4 field;    // x: voxel size (m) / range (m), voxels -> SNORM units; yzw: 0
 };
-BR_STATIC_ASSERT_SIZE(BarrierLevelParams, 32);
+BR_STATIC_ASSERT_SIZE(BarrierLevelParams, 48);
 
 // Push constants of the query pass (std430, 48 bytes).
 struct BarrierQueryParams {
@@ -124,11 +125,22 @@ BR_INLINE vec4 barrier_distances2(vec3 p, uvec4 sites) {
                 barrier_site_distance2(p, sites.z), barrier_site_distance2(p, sites.w));
 }
 
-// The centre of voxel q of level k in level-0 voxel coordinates (level-0 voxel v's centre
-// is v): a level-k voxel covers 2^k level-0 voxels along each axis.
-BR_INLINE vec3 barrier_level_centre(uvec3 q, uint k) {
-    float size = float(1u << k);
-    return (vec3(q) + 0.5f) * size - 0.5f;
+// The pyramid's blocks are aligned to the world, not to the box: level k's block B covers
+// world voxels [B 2^k, (B + 1) 2^k), and the box's level-k image starts at the block holding
+// its voxel 0. The pyramid of a fog that stays inside the box is then the same wherever the
+// box is, so the field does not change at a fixed world point as the box follows the
+// camera. A box not aligned to 2^k straddles one block more than N / 2^k along each axis.
+BR_INLINE uint barrier_level_edge(uint n, uint k) { return k == 0u ? n : (n >> k) + 1u; }
+
+// The world block of level k that the box's level-k voxel 0 is (floor division: >> of a
+// negative int is arithmetic in GLSL and in C++20).
+BR_INLINE ivec3 barrier_block_base(ivec3 origin, uint k) { return origin >> ivec3(int(k)); }
+
+// The centre of voxel q of level k in the box's level-0 voxel coordinates (level-0 voxel v's
+// centre is v), computed in integers first so that it is exact.
+BR_INLINE vec3 barrier_level_centre(ivec3 q, uint k, ivec3 origin) {
+    ivec3 first = (barrier_block_base(origin, k) + q) * int(1u << k) - origin;
+    return vec3(first) + (0.5f * float(1u << k) - 0.5f);
 }
 
 // Signed distance (voxels) to the dangerous (x) and deadly (y) interfaces of a voxel of class

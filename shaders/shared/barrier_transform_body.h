@@ -1,9 +1,10 @@
 // The barrier's hierarchical distance transform (after [Cuntz07], "Fast Hierarchical 3D
 // Distance Transforms on the GPU", Cuntz and Kolb 2007), one function per pass and voxel:
 //   reduce     the site pyramid: a level-k voxel keeps, of each set, the site among its 8
-//              children nearest its centre (levels 1 .. K, level K BARRIER_COARSEST voxels
-//              along an edge); level-k sites are level-(k-1) sites, so every candidate
-//              below is a real voxel of its set;
+//              children nearest its centre (levels 1 .. K, level K about BARRIER_COARSEST
+//              voxels along an edge; blocks aligned to the world, shared/barrier.h);
+//              level-k sites are level-(k-1) sites, so every candidate below is a real
+//              voxel of its set;
 //   coarse     at level K, an exact search over all of the level's sites;
 //   refine     from level K - 1 down to 0, a voxel takes the nearest of the sites its
 //              coarser parent and the parent's 26 neighbours found and of its own level's
@@ -27,42 +28,56 @@ bool barrier_inside_level(ivec3 q, uint edge) {
            q.z < int(edge);
 }
 
-// Level k's sites of voxel q, from level k - 1's (br_barrier_sites_in).
-uvec4 barrier_reduce_voxel(uvec3 q, uint k) {
-    vec3 centre = barrier_level_centre(q, k);
+// Level k's sites of voxel q (k >= 1), from level k - 1's (br_barrier_sites_in).
+uvec4 barrier_reduce_voxel(uvec3 q, BarrierLevelParams params) {
+    uint k = params.level.x;
+    ivec3 origin = ivec3(params.origin.x, params.origin.y, params.origin.z);
+    uint finer_edge = barrier_level_edge(params.level.w, k - 1u);
+    ivec3 finer_base = barrier_block_base(origin, k - 1u);
+    ivec3 first_child = (barrier_block_base(origin, k) + ivec3(q)) * 2 - finer_base;
+    vec3 centre = barrier_level_centre(ivec3(q), k, origin);
     uvec4 best = uvec4(BARRIER_NO_SITE);
     vec4 d2 = vec4(BARRIER_FAR2);
     for (int c = 0; c < 8; ++c) {
-        ivec3 child = ivec3(q) * 2 + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-        barrier_keep_nearest(centre, br_barrier_sites_in(child), best, d2);
+        ivec3 child = first_child + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+        if (barrier_inside_level(child, finer_edge))
+            barrier_keep_nearest(centre, br_barrier_sites_in(child), best, d2);
     }
     return best;
 }
 
-// The nearest of all of level k's sites (an edge of `edge` voxels) to voxel q's centre.
-uvec4 barrier_coarse_voxel(uvec3 q, uint k, uint edge) {
-    vec3 centre = barrier_level_centre(q, k);
+// The nearest of all of the coarsest level's sites to voxel q's centre.
+uvec4 barrier_coarse_voxel(uvec3 q, BarrierLevelParams params) {
+    uint k = params.level.x;
+    int edge = int(params.level.y);
+    vec3 centre =
+        barrier_level_centre(ivec3(q), k, ivec3(params.origin.x, params.origin.y, params.origin.z));
     uvec4 best = uvec4(BARRIER_NO_SITE);
     vec4 d2 = vec4(BARRIER_FAR2);
-    for (int z = 0; z < int(edge); ++z)
-        for (int y = 0; y < int(edge); ++y)
-            for (int x = 0; x < int(edge); ++x)
+    for (int z = 0; z < edge; ++z)
+        for (int y = 0; y < edge; ++y)
+            for (int x = 0; x < edge; ++x)
                 barrier_keep_nearest(centre, br_barrier_sites_in(ivec3(x, y, z)), best, d2);
     return best;
 }
 
-// Voxel q of level k (edge `edge`) from the nearest sites of level k + 1 (edge
-// `coarser_edge`) and level k's own sites: first the nearest of what the parent and its 26
-// neighbours found and of the sites around q; then, per set, level k's sites in the 5^3
-// voxels around the one holding that site (BARRIER_SITE_REACH), which sample the same
-// surface twice as densely as the coarser level did: the site a coarser level found is only
-// its block's representative, and the nearest site is near it, so that is where to look. A
-// set whose site is q itself (distance 0) needs no look.
-uvec4 barrier_refine_voxel(uvec3 q, uint k, uint edge, uint coarser_edge) {
-    vec3 centre = barrier_level_centre(q, k);
+// Voxel q of level k from the nearest sites of level k + 1 and level k's own sites: first
+// the nearest of what the parent and its 26 neighbours found and of the sites around q;
+// then, per set, level k's sites in the 5^3 voxels around the one holding that site
+// (BARRIER_SITE_REACH), which sample the same surface twice as densely as the coarser level
+// did: the site a coarser level found is only its block's representative, and the nearest
+// site is near it, so that is where to look. A set whose site is q itself (distance 0)
+// needs no look.
+uvec4 barrier_refine_voxel(uvec3 q, BarrierLevelParams params) {
+    uint k = params.level.x;
+    uint edge = params.level.y;
+    uint coarser_edge = params.level.z;
+    ivec3 origin = ivec3(params.origin.x, params.origin.y, params.origin.z);
+    ivec3 base = barrier_block_base(origin, k);
+    vec3 centre = barrier_level_centre(ivec3(q), k, origin);
     uvec4 best = uvec4(BARRIER_NO_SITE);
     vec4 d2 = vec4(BARRIER_FAR2);
-    ivec3 parent = ivec3(q / 2u);
+    ivec3 parent = ((base + ivec3(q)) >> ivec3(1)) - barrier_block_base(origin, k + 1u);
     for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
@@ -78,10 +93,11 @@ uvec4 barrier_refine_voxel(uvec3 q, uint k, uint edge, uint coarser_edge) {
                     barrier_keep_nearest(centre, br_barrier_sites_in(n), best, d2);
             }
     uvec4 found = best;
+    int reach = int(BARRIER_SITE_REACH);
     for (int lane = 0; lane < 4; ++lane) {
         if (found[lane] == BARRIER_NO_SITE || d2[lane] == 0.0f) continue;
-        ivec3 block = ivec3(barrier_unpack_site(found[lane]) >> uvec3(k));
-        int reach = int(BARRIER_SITE_REACH);
+        ivec3 site_world = ivec3(barrier_unpack_site(found[lane])) + origin;
+        ivec3 block = (site_world >> ivec3(int(k))) - base;
         for (int dz = -reach; dz <= reach; ++dz)
             for (int dy = -reach; dy <= reach; ++dy)
                 for (int dx = -reach; dx <= reach; ++dx) {

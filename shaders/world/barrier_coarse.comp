@@ -17,5 +17,5 @@ uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // the 
 void main() {
     uvec3 q = gl_GlobalInvocationID;
     if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
-    imageStore(nearest, ivec3(q), barrier_coarse_voxel(q, params.level.x, params.level.y));
+    imageStore(nearest, ivec3(q), barrier_coarse_voxel(q, params));
 }

@@ -17,5 +17,5 @@ uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // redu
 void main() {
     uvec3 q = gl_GlobalInvocationID;
     if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
-    imageStore(sites, ivec3(q), barrier_reduce_voxel(q, params.level.x));
+    imageStore(sites, ivec3(q), barrier_reduce_voxel(q, params));
 }

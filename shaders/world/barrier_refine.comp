@@ -19,5 +19,5 @@ void main() {
     uvec3 q = gl_GlobalInvocationID;
     if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
     imageStore(nearest, ivec3(q),
-               barrier_refine_voxel(q, params.level.x, params.level.y, params.level.z));
+               barrier_refine_voxel(q, params));
 }

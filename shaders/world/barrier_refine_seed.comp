@@ -18,5 +18,5 @@ uvec4 br_barrier_nearest_in(ivec3 q) { return imageLoad(coarser, q); }
 void main() {
     uvec3 q = gl_GlobalInvocationID;
     if (any(greaterThanEqual(q, uvec3(params.level.y)))) return;
-    imageStore(nearest, ivec3(q), barrier_refine_voxel(q, 0u, params.level.y, params.level.z));
+    imageStore(nearest, ivec3(q), barrier_refine_voxel(q, params));
 }

@@ -150,49 +150,57 @@ std::vector<std::uint8_t> barrier_seed_cpu(const shd::BarrierSeedParams& params,
     return classes;
 }
 
-std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> classes,
-                                             std::uint32_t n) {
-    const std::uint32_t levels = std::uint32_t(std::countr_zero(n / shd::BARRIER_COARSEST));
+std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> classes, std::uint32_t n,
+                                             glm::ivec3 origin) {
+    const auto levels = std::uint32_t(std::countr_zero(n / shd::BARRIER_COARSEST));
+    auto params_of = [&](std::uint32_t k) {
+        shd::BarrierLevelParams p{};
+        p.level =
+            glm::uvec4(k, shd::barrier_level_edge(n, k), shd::barrier_level_edge(n, k + 1), n);
+        p.origin = glm::ivec4(origin, 0);
+        return p;
+    };
     // reduce: sites[k - 1] is level k.
     std::vector<std::vector<uvec4>> sites(levels);
     for (std::uint32_t k = 1; k <= levels; ++k) {
-        const std::uint32_t edge = n >> k;
+        const shd::BarrierLevelParams p = params_of(k);
+        const std::uint32_t edge = p.level.y;
         TransformEvaluator e;
         e.from_classes = k == 1;
         e.classes = classes;
         e.sites = k == 1 ? nullptr : &sites[k - 2];
-        e.sites_edge = edge * 2;
+        e.sites_edge = shd::barrier_level_edge(n, k - 1);
         sites[k - 1].resize(std::size_t(edge) * edge * edge);
         for_each_voxel(edge, [&](uvec3 q) {
-            sites[k - 1][index_of(glm::ivec3(q), edge)] = e.barrier_reduce_voxel(q, k);
+            sites[k - 1][index_of(glm::ivec3(q), edge)] = e.barrier_reduce_voxel(q, p);
         });
     }
     // propagate: exact at the top, refined down.
     std::vector<std::vector<uvec4>> nearest(levels + 1);
     {
-        const std::uint32_t edge = n >> levels;
+        const shd::BarrierLevelParams p = params_of(levels);
+        const std::uint32_t edge = p.level.y;
         TransformEvaluator e;
         e.sites = &sites[levels - 1];
         e.sites_edge = edge;
         nearest[levels].resize(std::size_t(edge) * edge * edge);
         for_each_voxel(edge, [&](uvec3 q) {
-            nearest[levels][index_of(glm::ivec3(q), edge)] =
-                e.barrier_coarse_voxel(q, levels, edge);
+            nearest[levels][index_of(glm::ivec3(q), edge)] = e.barrier_coarse_voxel(q, p);
         });
     }
     for (std::uint32_t k = levels; k-- > 0;) {
-        const std::uint32_t edge = n >> k;
+        const shd::BarrierLevelParams p = params_of(k);
+        const std::uint32_t edge = p.level.y;
         TransformEvaluator e;
         e.from_classes = k == 0;
         e.classes = classes;
         e.sites = k == 0 ? nullptr : &sites[k - 1];
         e.sites_edge = edge;
         e.nearest = &nearest[k + 1];
-        e.nearest_edge = edge / 2;
+        e.nearest_edge = p.level.z;
         nearest[k].resize(std::size_t(edge) * edge * edge);
         for_each_voxel(edge, [&](uvec3 q) {
-            nearest[k][index_of(glm::ivec3(q), edge)] =
-                e.barrier_refine_voxel(q, k, edge, edge / 2);
+            nearest[k][index_of(glm::ivec3(q), edge)] = e.barrier_refine_voxel(q, p);
         });
     }
     // jump flood, then the signed distances.

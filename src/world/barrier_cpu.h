@@ -28,10 +28,11 @@ std::vector<std::uint8_t> barrier_seed_cpu(const shd::BarrierSeedParams& params,
                                            BarrierCpuVolume<glm::vec2> classification,
                                            BarrierCpuVolume<float> occupancy);
 
-// The transform's twin (reduce, propagate, jump flood): per voxel the signed distances in
+// The transform's twin (reduce, propagate, jump flood) for the box whose voxel 0 is world
+// voxel `origin` (the pyramid is aligned to the world): per voxel the signed distances in
 // voxels (x dangerous, y deadly) the GPU stores, before clamping and quantisation.
-std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> classes,
-                                             std::uint32_t n);
+std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> classes, std::uint32_t n,
+                                             glm::ivec3 origin);
 
 // The exact signed distances in voxels by the same definition (inside: 0.5 - the distance to
 // the nearest voxel outside; outside: the distance to the nearest voxel inside - 0.5), +-inf

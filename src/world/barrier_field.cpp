@@ -142,7 +142,7 @@ std::uint64_t barrier_memory_bytes(std::uint32_t n) {
     const std::uint64_t voxels = std::uint64_t(n) * n * n;
     std::uint64_t bytes = voxels * (1 + 16 + 4);  // classes, level-0 nearest, the field
     for (std::uint32_t k = 1; k <= barrier_levels(n); ++k) {
-        const std::uint64_t e = n >> k;
+        const std::uint64_t e = shd::barrier_level_edge(n, k);
         bytes += 2 * e * e * e * 16;  // sites and nearest
     }
     return bytes;
@@ -184,9 +184,9 @@ void BarrierField::declare(core::FrameGraph& graph) {
     for (std::uint32_t k = 0; k <= levels_; ++k) {
         if (k > 0)
             sites_.push_back(volume(fmt::format("barrier sites {}", k), VK_FORMAT_R32G32B32A32_UINT,
-                                    n >> k, core::Lifetime::transient));
+                                    shd::barrier_level_edge(n, k), core::Lifetime::transient));
         nearest_.push_back(volume(fmt::format("barrier nearest {}", k), VK_FORMAT_R32G32B32A32_UINT,
-                                  n >> k, core::Lifetime::transient));
+                                  shd::barrier_level_edge(n, k), core::Lifetime::transient));
     }
     field_ = volume("barrier field", VK_FORMAT_R16G16_SNORM, n, core::Lifetime::persistent);
 
@@ -222,8 +222,8 @@ void BarrierField::declare(core::FrameGraph& graph) {
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             Images i = images(g);
-            record_barrier_reduce_pass(rec, {g.image(classes_), i.sites, i.nearest},
-                                       settings_.resolution);
+            record_barrier_reduce_pass(rec, {g.image(classes_), i.sites, i.nearest,
+                                             settings_.resolution, box_.origin_voxel});
         });
     graph.add_pass(
         "barrier propagate",
@@ -234,8 +234,8 @@ void BarrierField::declare(core::FrameGraph& graph) {
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             Images i = images(g);
-            record_barrier_propagate_pass(rec, {g.image(classes_), i.sites, i.nearest},
-                                          settings_.resolution);
+            record_barrier_propagate_pass(rec, {g.image(classes_), i.sites, i.nearest,
+                                                settings_.resolution, box_.origin_voxel});
         });
     graph.add_pass(
         "barrier jump flood",
@@ -246,9 +246,10 @@ void BarrierField::declare(core::FrameGraph& graph) {
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             Images i = images(g);
-            record_barrier_jump_flood_pass(rec, {g.image(classes_), i.sites, i.nearest},
-                                           settings_.resolution, settings_.voxel_m / box_.range_m,
-                                           g.image(field_));
+            record_barrier_jump_flood_pass(
+                rec,
+                {g.image(classes_), i.sites, i.nearest, settings_.resolution, box_.origin_voxel},
+                settings_.voxel_m / box_.range_m, g.image(field_));
         });
     // Declares no write: it works on the queries' own buffers and always runs.
     graph.add_pass(

@@ -121,7 +121,7 @@ TEST(BarrierCpu, GroundFogShape) {
             return v.y < 20 ? shd::BARRIER_DANGEROUS : 0u;
         },
         n);
-    const auto field = world::barrier_transform_cpu(classes, n);
+    const auto field = world::barrier_transform_cpu(classes, n, glm::ivec3(0));
     auto d = [&](int y) { return field[(16 * std::size_t(n) + std::size_t(y)) * n + 16].x; };
     const float h = 2.0f;
     float previous = 2.0f;
