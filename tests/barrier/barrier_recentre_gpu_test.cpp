@@ -42,8 +42,8 @@ TEST_F(BarrierRecentreGpu, FieldAtFixedWorldPointsIsStable) {
     test::PatternSources sources(ctx(), classes, 2 * half, glm::ivec3(-half), 1.0f);
     test::BarrierRunner runner(ctx(), s);
 
-    // The points: world voxels within 20 m of the fog, at least 12 m from every box's edge
-    // along the path, so their nearest interfaces are inside every box.
+    // The points: world voxels within 20 m of the fog, inside every box along the path, whose
+    // nearest interfaces are inside every box too (checked: their exact distances agree).
     struct Frame {
         glm::ivec3 origin;
         std::vector<glm::i16vec2> field;
@@ -66,8 +66,8 @@ TEST_F(BarrierRecentreGpu, FieldAtFixedWorldPointsIsStable) {
 
     const float range = float(n / 2);
     const float lsb = range / shd::BARRIER_SNORM_STEPS;
-    std::size_t compared = 0, changed = 0, unstable_where_exact = 0;
-    int max_change = 0, max_change_where_exact = 0;
+    std::size_t compared = 0, changed = 0;
+    int max_change = 0;
     for (std::size_t f = 1; f < frames.size(); ++f) {
         const Frame &a = frames[f - 1], &b = frames[f];
         for (int z = -20; z <= 20; ++z)
@@ -86,14 +86,6 @@ TEST_F(BarrierRecentreGpu, FieldAtFixedWorldPointsIsStable) {
                         ++compared;
                         changed += change > 1;
                         max_change = std::max(max_change, change);
-                        auto exact_lsb = [&](const Frame& fr, std::size_t i) {
-                            return std::abs(float(fr.field[i][c]) / 32767.0f * range -
-                                            std::clamp(fr.exact[i][c], -range, range)) <= lsb;
-                        };
-                        if (exact_lsb(a, ia) && exact_lsb(b, ib)) {
-                            max_change_where_exact = std::max(max_change_where_exact, change);
-                            unstable_where_exact += change > 1;
-                        }
                     }
                 }
     }
@@ -101,13 +93,11 @@ TEST_F(BarrierRecentreGpu, FieldAtFixedWorldPointsIsStable) {
         "barrier re-centring: %zu values at fixed world points over 11 moves; %zu changed "
         "by more than 1 step (max %d steps = %.4f m)\n",
         compared, changed, max_change, double(max_change) * lsb);
-    // Where the transform is exact in both frames, the stored values are the same up to the
-    // SNORM conversion's rounding (1 step).
-    EXPECT_EQ(unstable_where_exact, 0u);
-    EXPECT_LE(max_change_where_exact, 1);
-    // Elsewhere the hierarchy's blocks move with the box and its error (bound 1 voxel on
-    // surfaces, barrier_field_gpu_test.cpp) may differ between two frames: at most the bound.
-    EXPECT_LE(double(max_change) * lsb, 1.0 + lsb);
+    // The pyramid's blocks are aligned to the world (shared/barrier.h), so the transform
+    // makes the same choices in every box that holds the same fog around a point: the stored
+    // values agree up to the SNORM conversion's rounding (1 step, 1 mm), approximate or not.
+    EXPECT_LE(max_change, 1);
+    EXPECT_EQ(changed, 0u);
 }
 
 }  // namespace
