@@ -25,3 +25,8 @@ target_include_directories(brume_soak PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJEC
 add_executable(brume_bc_bench bc_bench.cpp)
 target_link_libraries(brume_bc_bench PRIVATE brume_assets brume_voxel brume_warnings benchmark::benchmark)
 target_include_directories(brume_bc_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+# The barrier field's GPU generation at 128^3 and 256^3 against the exact CPU transform
+# (bench/barrier_bench.cpp).
+add_executable(brume_barrier_bench barrier_bench.cpp)
+target_link_libraries(brume_barrier_bench PRIVATE brume brume_warnings fmt::fmt)
+target_include_directories(brume_barrier_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -38,9 +38,12 @@ BR_CONST float BARRIER_FAR2 = 1.0e15f;
 // there costs 8^3 sites per voxel.
 BR_CONST uint BARRIER_COARSEST = 8u;
 // The refinement looks at the sites within this many voxels of its level around the site
-// found so far (5^3 voxels). Against the exact transform at 128^3: 1 gives a mean error of
-// 0.032 voxel on spheres, 2 gives 0.006 for about twice the propagation's cost.
-BR_CONST uint BARRIER_SITE_REACH = 2u;
+// found so far: 2 (5^3 voxels) above level 0, 1 (3^3) at level 0, where it costs the most
+// (8x the voxels of level 1). Against the exact transform at 128^3 on spheres: 1 everywhere
+// gives a mean error of 0.032 voxel, 2 everywhere 0.006 for 3x the level-0 cost.
+BR_INLINE int barrier_site_reach(uint k) {
+    return k > 0u ? 2 : 1;
+}
 // The field's smallest and largest edges (powers of two): the hierarchy needs at least one
 // level above the coarsest, and the sites' 10-bit coordinates allow 1024; 256^3 is the
 // largest whose level-0 site image (16 B a voxel, 256 MiB) is reasonable.
@@ -57,13 +60,13 @@ BR_CONST int BARRIER_LANE_NOT_DEADLY = 3;
 
 // Push constants of the seed pass (std430, 96 bytes).
 struct BarrierSeedParams {
-    ivec4 box_origin;              // xyz: world voxel index of the box's voxel 0; w: N
-    vec4 classification_map;       // xyz: world position (m) of texel 0's corner; w: 1 / texel size
-    ivec4 classification_extent;   // xyz: texels; w: 0
-    vec4 occupancy_map;            // as classification_map
-    ivec4 occupancy_extent;        // xyz: texels; w: 1 when there is an occupancy volume
-    vec4 thresholds;               // x: fog density that counts as inside; y: occupancy that
-                                   // counts as solid; z: voxel size (m); w: 0
+    ivec4 box_origin;             // xyz: world voxel index of the box's voxel 0; w: N
+    vec4 classification_map;      // xyz: world position (m) of texel 0's corner; w: 1 / texel size
+    ivec4 classification_extent;  // xyz: texels; w: 0
+    vec4 occupancy_map;           // as classification_map
+    ivec4 occupancy_extent;       // xyz: texels; w: 1 when there is an occupancy volume
+    vec4 thresholds;              // x: fog density that counts as inside; y: occupancy that
+                                  // counts as solid; z: voxel size (m); w: 0
 };
 BR_STATIC_ASSERT_SIZE(BarrierSeedParams, 96);
 
@@ -130,11 +133,15 @@ BR_INLINE vec4 barrier_distances2(vec3 p, uvec4 sites) {
 // its voxel 0. The pyramid of a fog that stays inside the box is then the same wherever the
 // box is, so the field does not change at a fixed world point as the box follows the
 // camera. A box not aligned to 2^k straddles one block more than N / 2^k along each axis.
-BR_INLINE uint barrier_level_edge(uint n, uint k) { return k == 0u ? n : (n >> k) + 1u; }
+BR_INLINE uint barrier_level_edge(uint n, uint k) {
+    return k == 0u ? n : (n >> k) + 1u;
+}
 
 // The world block of level k that the box's level-k voxel 0 is (floor division: >> of a
 // negative int is arithmetic in GLSL and in C++20).
-BR_INLINE ivec3 barrier_block_base(ivec3 origin, uint k) { return origin >> ivec3(int(k)); }
+BR_INLINE ivec3 barrier_block_base(ivec3 origin, uint k) {
+    return origin >> ivec3(int(k));
+}
 
 // The centre of voxel q of level k in the box's level-0 voxel coordinates (level-0 voxel v's
 // centre is v), computed in integers first so that it is exact.

@@ -8,8 +8,8 @@
 //   vec2 br_barrier_field_texel(ivec3 voxel);      the stored SNORM pair, in [-1, 1]
 
 bool barrier_within_box(vec3 world) {
-    vec3 t = world / query.field.x - vec3(ivec3(query.box_origin.x, query.box_origin.y,
-                                                  query.box_origin.z));
+    vec3 t = world / query.field.x -
+             vec3(ivec3(query.box_origin.x, query.box_origin.y, query.box_origin.z));
     float n = float(query.box_origin.w);
     return t.x >= 0.0f && t.y >= 0.0f && t.z >= 0.0f && t.x < n && t.y < n && t.z < n;
 }

@@ -24,8 +24,7 @@ ivec3 barrier_source_base(vec4 map, vec3 world, BR_OUT(vec3) f) {
 }
 
 bool barrier_texel_inside(ivec3 t, ivec4 extent) {
-    return t.x >= 0 && t.y >= 0 && t.z >= 0 && t.x < extent.x && t.y < extent.y &&
-           t.z < extent.z;
+    return t.x >= 0 && t.y >= 0 && t.z >= 0 && t.x < extent.x && t.y < extent.y && t.z < extent.z;
 }
 
 float barrier_corner_weight(vec3 f, int corner) {

@@ -9,7 +9,7 @@
 //   refine     from level K - 1 down to 0, a voxel takes the nearest of the sites its
 //              coarser parent and the parent's 26 neighbours found and of its own level's
 //              sites in its 3^3 neighbourhood, then looks again, set by set, at its own
-//              level's sites in the 5^3 voxels around the site so found;
+//              level's sites in the 5^3 voxels (3^3 at level 0) around the site so found;
 //   jump flood one jump-flooding pass (Rong and Tan 2006) of step 1 over level 0: the
 //              nearest of the sites found by the voxel and its 26 neighbours.
 // Candidates are offered in one fixed order (z outermost, x innermost) and ties keep the
@@ -63,9 +63,9 @@ uvec4 barrier_coarse_voxel(uvec3 q, BarrierLevelParams params) {
 
 // Voxel q of level k from the nearest sites of level k + 1 and level k's own sites: first
 // the nearest of what the parent and its 26 neighbours found and of the sites around q;
-// then, per set, level k's sites in the 5^3 voxels around the one holding that site
-// (BARRIER_SITE_REACH), which sample the same surface twice as densely as the coarser level
-// did: the site a coarser level found is only its block's representative, and the nearest
+// then, per set, level k's sites in the 5^3 voxels (3^3 at level 0: barrier_site_reach)
+// around the one holding that site, which sample the same surface twice as densely as the coarser
+// level did: the site a coarser level found is only its block's representative, and the nearest
 // site is near it, so that is where to look. A set whose site is q itself (distance 0)
 // needs no look.
 uvec4 barrier_refine_voxel(uvec3 q, BarrierLevelParams params) {
@@ -93,7 +93,7 @@ uvec4 barrier_refine_voxel(uvec3 q, BarrierLevelParams params) {
                     barrier_keep_nearest(centre, br_barrier_sites_in(n), best, d2);
             }
     uvec4 found = best;
-    int reach = int(BARRIER_SITE_REACH);
+    int reach = barrier_site_reach(k);
     for (int lane = 0; lane < 4; ++lane) {
         if (found[lane] == BARRIER_NO_SITE || d2[lane] == 0.0f) continue;
         ivec3 site_world = ivec3(barrier_unpack_site(found[lane])) + origin;

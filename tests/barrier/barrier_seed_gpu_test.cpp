@@ -124,7 +124,7 @@ TEST_F(BarrierSeedGpu, ClassesMatchTwinWithTerrainGeometry) {
     EXPECT_GT(deadly, cpu.size() / 100);
 
     // The field of the GPU's own seed against the exact transform of it: fog against terrain,
-    // surfaces only (bound 1 voxel, barrier_field_gpu_test.cpp).
+    // surfaces only (bounds 1 voxel, mean 0.05: barrier_field_gpu_test.cpp).
     const auto exact = world::barrier_exact_distances(gpu_classes, n);
     const auto field = runner.field_texels();
     const float range = float(n / 2), lsb = range / shd::BARRIER_SNORM_STEPS;
@@ -139,7 +139,7 @@ TEST_F(BarrierSeedGpu, ClassesMatchTwinWithTerrainGeometry) {
     std::printf("barrier %u^3 shroud over terrain vs exact: max %.4f mean %.5f voxels\n", n,
                 max_err, sum / (2.0 * double(field.size())));
     EXPECT_LE(max_err, 1.0 + lsb);
-    EXPECT_LE(sum / (2.0 * double(field.size())), 0.01 + lsb);
+    EXPECT_LE(sum / (2.0 * double(field.size())), 0.05 + lsb);
 }
 
 }  // namespace
