@@ -150,7 +150,7 @@ std::uint64_t barrier_memory_bytes(std::uint32_t n) {
 
 BarrierField::BarrierField(gpu::Context& context, core::FrameRing& ring,
                            const BarrierSettings& settings, const char* where)
-    : context_(context), settings_(settings), where_(where), queries_(context, ring) {
+    : ring_(ring), settings_(settings), where_(where), queries_(context, ring) {
     check_barrier_settings(settings, where);
     levels_ = barrier_levels(settings.resolution);
     gpu::ImageDesc d;
@@ -161,6 +161,10 @@ BarrierField::BarrierField(gpu::Context& context, core::FrameRing& ring,
     no_geometry_ = gpu::Image::create(context, d);
     const std::byte zero{0};
     gpu::upload_image(context, no_geometry_, std::span<const std::byte>(&zero, 1));
+}
+
+BarrierField::~BarrierField() {
+    if (no_geometry_) ring_.retire(std::move(no_geometry_));
 }
 
 void BarrierField::declare(core::FrameGraph& graph) {

@@ -100,6 +100,10 @@ public:
     // `where` names the field in errors ("barrier").
     BarrierField(gpu::Context& context, core::FrameRing& ring, const BarrierSettings& settings,
                  const char* where = "barrier");
+    // Its own image goes back through the ring (the graph's images are the graph's).
+    ~BarrierField();
+    BarrierField(const BarrierField&) = delete;
+    BarrierField& operator=(const BarrierField&) = delete;
 
     // Declares the passes and their images (the sources are imported images the field binds
     // in prepare()).
@@ -123,7 +127,7 @@ public:
     const BarrierSettings& settings() const { return settings_; }
 
 private:
-    gpu::Context& context_;
+    core::FrameRing& ring_;
     BarrierSettings settings_;
     const char* where_;
     std::uint32_t levels_ = 0;

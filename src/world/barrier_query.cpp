@@ -23,6 +23,13 @@ BarrierQueries::BarrierQueries(gpu::Context& context, core::FrameRing& ring) : r
     }
 }
 
+BarrierQueries::~BarrierQueries() {
+    for (Slot& slot : slots_) {
+        if (slot.points) ring_.retire(std::move(slot.points));
+        if (slot.distances) ring_.retire(std::move(slot.distances));
+    }
+}
+
 void BarrierQueries::harvest() {
     const std::uint64_t now = ring_.frame();
     for (std::uint32_t s = 0; s < ring_.frames_in_flight(); ++s) {

@@ -56,6 +56,10 @@ enum class BarrierQueryStatus {
 class BarrierQueries {
 public:
     BarrierQueries(gpu::Context& context, core::FrameRing& ring);
+    // The buffers go back through the ring: a frame in flight may still write them.
+    ~BarrierQueries();
+    BarrierQueries(const BarrierQueries&) = delete;
+    BarrierQueries& operator=(const BarrierQueries&) = delete;
 
     // Points for this frame's query pass. Throws brume::Error naming `where`.points[i] for a
     // non-finite point, and the limit when this frame's points would exceed
