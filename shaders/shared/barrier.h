@@ -3,7 +3,7 @@
 // fog's interface (R) and to the deadly fog's (G), negative inside, as R16G16_SNORM over
 // +-range (half the box: 64 m for the talk's box).
 //
-// The transform works on four site sets at once, one per lane of a uvec4 (BARRIER_LANE_*):
+// The transform works on four site sets at once, one per lane of a uvec4, in this order:
 // the voxels inside dangerous fog, those outside it, the voxels inside deadly fog and those
 // outside it. For each voxel it finds the nearest site of each set; a voxel inside a class
 // then measures its distance to the nearest voxel outside, and the reverse. A site is a
@@ -51,12 +51,6 @@ BR_CONST uint BARRIER_MIN_RESOLUTION = 16u;
 BR_CONST uint BARRIER_MAX_RESOLUTION = 256u;
 // SNORM16 steps per unit: a stored value v in [-32767, 32767] is v / 32767 of the range.
 BR_CONST float BARRIER_SNORM_STEPS = 32767.0f;
-
-// Lanes of the site sets.
-BR_CONST int BARRIER_LANE_DANGEROUS = 0;  // voxels inside dangerous (or deadly) fog
-BR_CONST int BARRIER_LANE_SAFE = 1;       // voxels outside dangerous fog
-BR_CONST int BARRIER_LANE_DEADLY = 2;     // voxels inside deadly fog
-BR_CONST int BARRIER_LANE_NOT_DEADLY = 3;
 
 // Push constants of the seed pass (std430, 96 bytes).
 struct BarrierSeedParams {
@@ -121,11 +115,6 @@ BR_INLINE void barrier_keep_nearest(vec3 p, uvec4 candidate, BR_INOUT(uvec4) bes
             best[i] = candidate[i];
         }
     }
-}
-
-BR_INLINE vec4 barrier_distances2(vec3 p, uvec4 sites) {
-    return vec4(barrier_site_distance2(p, sites.x), barrier_site_distance2(p, sites.y),
-                barrier_site_distance2(p, sites.z), barrier_site_distance2(p, sites.w));
 }
 
 // The pyramid's blocks are aligned to the world, not to the box: level k's block B covers

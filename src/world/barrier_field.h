@@ -62,7 +62,8 @@ struct BarrierVolume {
 };
 
 // The classification: R8G8_UNORM, R16G16_UNORM, R16G16_SFLOAT or R32G32_SFLOAT (r: the
-// dangerous fog's density, g: the deadly fog's). The occupancy: R8_UNORM (1: solid). Throws
+// density of fog whose material is DangerClass::dangerous, g: DangerClass::deadly; fog of
+// DangerClass::none is in neither). The occupancy: R8_UNORM (1: solid). Throws
 // brume::Error naming `where` and the image for a missing image, one that is not 3D, not
 // sampled or of another format, and for a mapping that is not finite or a texel <= 0.
 void check_barrier_classification(const BarrierVolume& volume, const char* where);
