@@ -35,3 +35,8 @@ target_include_directories(brume_world_gpu_bench PRIVATE ${PROJECT_SOURCE_DIR}/s
 add_executable(brume_world_bench world_bench.cpp)
 target_link_libraries(brume_world_bench PRIVATE brume_world brume_assets brume_warnings benchmark::benchmark)
 target_include_directories(brume_world_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+# The barrier field's GPU generation at 128^3 and 256^3 against the exact CPU transform
+# (bench/barrier_bench.cpp).
+add_executable(brume_barrier_bench barrier_bench.cpp)
+target_link_libraries(brume_barrier_bench PRIVATE brume brume_warnings fmt::fmt)
+target_include_directories(brume_barrier_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
