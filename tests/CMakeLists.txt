@@ -21,7 +21,7 @@ endforeach()
 list(REMOVE_DUPLICATES groups)
 # Groups whose tests never load the Vulkan driver carry the label "cpu": the sanitizer run
 # checks them for leaks, which it cannot do where the driver's JIT is loaded.
-set(cpu_only_groups assets atmosphere compare core io reference scene world)
+set(cpu_only_groups assets atmosphere compare core io reference scene)
 foreach(group ${groups})
     add_executable(test_${group} ${sources_${group}})
     target_link_libraries(test_${group} PRIVATE brume_test_support brume_warnings

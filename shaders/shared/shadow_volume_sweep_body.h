@@ -47,6 +47,28 @@ void shadow_volume_sweep_column(ShadowVolumeConstants k, uvec2 column) {
     uint samples = max(k.size.w, 1u);
     float cx = float(column.x) + 0.5f;
     float cy = float(column.y) + 0.5f;
+    // Where along the column (voxels along w) any listed volume's bounding sphere lies: the
+    // steps outside gather nothing and are not sampled (the world volume's voxel fog may lie
+    // anywhere: with it every step is).
+    float lo = 1.0e30f;
+    float hi = -1.0e30f;
+    if (k.sources.x != 0u) {
+        lo = 0.0f;
+        hi = float(k.size.z);
+    }
+    uint listed = br_sweep_bin_count(bin);
+    for (uint i = 0u; i < listed; ++i) {
+        GpuFogVolume v = br_fog_volume(br_sweep_bin_entry(bin, i));
+        float r = v.center_shape.w > 0.5f ? v.extent.w : length(vec3(v.extent));
+        vec3 q = shadow_volume_voxel_coord(k, vec3(v.center_shape));
+        float du = (q.x - cx) * k.axis_u.w;
+        float dv = (q.y - cy) * k.axis_v.w;
+        float h2 = r * r - du * du - dv * dv;
+        if (!(h2 > 0.0f)) continue;
+        float h = sqrt(h2) / k.axis_w.w;
+        lo = min(lo, q.z - h);
+        hi = max(hi, q.z + h);
+    }
     float tau = shadow_volume_restart_depth(k, shadow_volume_world(k, vec3(cx, cy, 0.0f)));
     float from = 0.0f;  // voxels along w: the last centre (the face, first)
     ivec3 size = ivec3(int(k.size.x), int(k.size.y), int(k.size.z));
@@ -54,7 +76,7 @@ void shadow_volume_sweep_column(ShadowVolumeConstants k, uvec2 column) {
         float to = float(z) + 0.5f;
         float len = to - from;
         float sum = 0.0f;
-        for (uint s = 0u; s < samples; ++s) {
+        for (uint s = 0u; s < samples && to >= lo && from <= hi; ++s) {
             float w = from + len * ((float(s) + k.sweep.x) / float(samples));
             sum += shadow_volume_extinction(k, bin, shadow_volume_world(k, vec3(cx, cy, w)));
         }
