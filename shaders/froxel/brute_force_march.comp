@@ -55,7 +55,7 @@ void main() {
         vec3 p = 0.5f * (a + b);
         float z_mid = z_end * (float(i) + 0.5f) / float(push.steps);
         ivec3 f = ivec3(pixel / int(froxel.grid.w), min(int(z_mid * float(froxel.grid.z)), int(froxel.grid.z) - 1));
-        FroxelMedia m = froxel_media_at(p, f, froxel_height_fog_mean(a, b));
+        FroxelMedia m = froxel_media_at(p, a, b, f, froxel_height_fog_mean(a, b));
         if (!(m.extinction > 0.0f)) continue;
         vec3 other = froxel_other_in_scatter(p, a, b, 0.0f, dir, m);
         vec4 media = vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE;

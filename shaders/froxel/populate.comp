@@ -3,8 +3,9 @@
 // Froxel populate: at a jittered point in each froxel, the media (scattering, monochrome
 // extinction, phase) without the atmosphere, the in-scatter of everything but the
 // directional lights over the extinction (ambient, point lights, emission), and the
-// visibility of the cascades' light; blended with the previous frame's values reprojected
-// to this froxel (the talk: temporal accumulation here, none in the in-scatter pass).
+// visibility of the cascades' light; these and the phase blended with the previous frame's
+// values reprojected to this froxel (the talk: temporal accumulation here, none in the
+// in-scatter pass).
 #include "froxel/froxel_common.glsl"
 #include "shared/height_fog.h"
 #include "shared/host_scene.h"
@@ -24,6 +25,7 @@ layout(rgba8, set = 0, binding = 9) writeonly uniform image3D out_phase;       /
 layout(std430, set = 0, binding = 10) readonly buffer Bins { uvec2 bins[]; };  // offset, count
 layout(std430, set = 0, binding = 11) readonly buffer BinEntries { uint bin_entries[]; };
 layout(std430, set = 0, binding = 12) readonly buffer Density { uint density_words[]; };  // 4 texels each
+layout(set = 0, binding = 13) uniform sampler3D prev_phase;
 
 GpuFogVolume br_fog_volume(uint i) { return volumes[i]; }
 uint br_volume_bin_count(uint bin) { return bins[bin].y; }
@@ -48,7 +50,8 @@ void main() {
         if (all(greaterThanEqual(uvw, vec3(0.0f))) && all(lessThanEqual(uvw, vec3(1.0f)))) {
             vec4 h_media = textureLod(prev_media, uvw, 0.0f);
             vec4 h_radiance = textureLod(prev_radiance, uvw, 0.0f);
-            froxel_blend_history(h_media, h_radiance, media, radiance);
+            vec3 h_phase = textureLod(prev_phase, uvw, 0.0f).xyz * vec3(2.0f, 2.0f, 1.0f) - vec3(1.0f, 1.0f, 0.0f);
+            froxel_blend_history(h_media, h_radiance, h_phase, media, radiance, phase);
         }
     }
     imageStore(out_media, f, media);

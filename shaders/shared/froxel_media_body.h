@@ -12,12 +12,15 @@
 
 #include "shared/fog_volume_body.h"
 
-// The media at p: scattering (rgb), monochrome extinction and emission (sigma_a L_e, rgb)
-// summed over the height fog and the fog volumes that contain p, and the phase function's
-// parameters weighted by each medium's scattering (exact where one medium scatters). The
-// height fog's extinction is given: the populate pass passes its exact mean over the
-// froxel's depth segment (froxel_height_fog_mean), so that however fast it falls off
-// within a slice the froxels' optical depth is the analytic one.
+// The media over a froxel's depth segment: scattering (rgb), monochrome extinction and
+// emission (sigma_a L_e, rgb) summed over the height fog and the fog volumes the segment
+// crosses, each its mean over the segment, and the phase function's parameters weighted by
+// each medium's scattering (exact where one medium scatters). The height fog's extinction
+// is given: the populate pass passes its exact mean over the segment
+// (froxel_height_fog_mean), so that however fast it falls off within a slice the froxels'
+// optical depth is the analytic one; a fog volume's is the share of the segment inside it
+// (froxel_volume_overlap) times its density in the middle of that share, exact for
+// homogeneous volumes.
 struct FroxelMedia {
     vec3 scattering;
     float extinction;
@@ -33,8 +36,54 @@ uint froxel_volume_bin(ivec3 f) {
     return by * froxel.bins.y + bx;
 }
 
-// The media at p, which lies in froxel f (its culling bin and slice).
-FroxelMedia froxel_media_at(vec3 p, ivec3 f, float height_fog_extinction) {
+// The share in [0, 1] of the segment [a, b] that lies inside the volume, and that part as
+// fractions of the segment (a box's slabs in its own frame, a sphere's quadratic). A point sample of a
+// froxel's depth would find a sharp-edged volume in or out: with 48 slices over 10 km a
+// slice is metres deep, and the history's mean of such samples converges slowly and
+// unevenly; the overlap is exact each frame.
+float froxel_volume_overlap(GpuFogVolume v, vec3 a, vec3 b, BR_OUT(vec2) span) {
+    vec3 la = fog_volume_local(v, a);
+    vec3 d = fog_volume_local(v, b) - la;  // the rotation keeps lengths
+    float t0 = 0.0f;
+    float t1 = 1.0f;
+    if (v.center_shape.w > 0.5f) {
+        // |la + t d|^2 = r^2: t^2 dd + 2 t (la.d) + (la.la - r^2) = 0.
+        float dd = dot(d, d);
+        float r = v.extent.w;
+        float c = dot(la, la) - r * r;
+        if (!(dd > 0.0f)) {
+            t1 = c <= 0.0f ? 1.0f : -1.0f;
+        } else {
+            float hb = dot(la, d);
+            float disc = hb * hb - dd * c;
+            if (disc < 0.0f) {
+                t1 = -1.0f;
+            } else {
+                float q = sqrt(disc);
+                t0 = max(t0, (-hb - q) / dd);
+                t1 = min(t1, (-hb + q) / dd);
+            }
+        }
+    } else {
+        for (int i = 0; i < 3; ++i) {
+            float e = v.extent[i];
+            if (abs(d[i]) > 0.0f) {
+                float u0 = (-e - la[i]) / d[i];
+                float u1 = (e - la[i]) / d[i];
+                t0 = max(t0, min(u0, u1));
+                t1 = min(t1, max(u0, u1));
+            } else if (abs(la[i]) > e) {
+                t1 = -1.0f;
+            }
+        }
+    }
+    span = vec2(t0, t1);
+    return max(t1 - t0, 0.0f);
+}
+
+// The media over the segment [seg_a, seg_b] of froxel f (its culling bin and slice); p is
+// the segment's sample point, where a zero-length segment is tested.
+FroxelMedia froxel_media_at(vec3 p, vec3 seg_a, vec3 seg_b, ivec3 f, float height_fog_extinction) {
     FroxelMedia m;
     m.scattering = vec3(0.0f);
     m.extinction = 0.0f;
@@ -58,8 +107,16 @@ FroxelMedia froxel_media_at(vec3 p, ivec3 f, float height_fog_extinction) {
     for (uint k = 0u; k < listed; ++k) {
         GpuFogVolume v = br_fog_volume(br_volume_bin_entry(bin, k));
         if (slice < v.rotation.z || slice > v.rotation.w) continue;
-        if (!fog_volume_contains(v, p)) continue;
-        float density = fog_volume_density(v, p);
+        float density;
+        if (distance(seg_a, seg_b) > 0.0f) {
+            vec2 span;
+            float share = froxel_volume_overlap(v, seg_a, seg_b, span);
+            if (!(share > 0.0f)) continue;
+            density = share * fog_volume_density(v, mix(seg_a, seg_b, 0.5f * (span.x + span.y)));
+        } else {
+            if (!fog_volume_contains(v, p)) continue;
+            density = fog_volume_density(v, p);
+        }
         vec3 sigma_s = vec3(v.scattering) * density;
         m.scattering += sigma_s;
         m.extinction += v.scattering.w * density;

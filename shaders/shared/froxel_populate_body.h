@@ -10,11 +10,16 @@ void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(
     vec3 j = vec3(froxel.jitter);
     vec3 p = froxel_world_position(froxel, vec3(f) + vec3(0.5f) + j);
     vec3 view_dir = normalize(p - vec3(froxel.camera_position));
-    // The height fog over the froxel's whole depth segment along the jittered ray.
+    // The media over the froxel's whole depth segment along the jittered ray; the height
+    // fog's along the column's centre ray, whose closed form the integrate pass hands to
+    // the apply pass as the froxels' share of it (froxel_column_height_fog): the apply
+    // pass puts each pixel's own ray in its place, so the jitter has nothing to average.
     vec2 xy = vec2(float(f.x) + 0.5f + j.x, float(f.y) + 0.5f + j.y);
     vec3 seg_a = froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z)));
     vec3 seg_b = froxel_world_position(froxel, vec3(xy.x, xy.y, float(f.z) + 1.0f));
-    FroxelMedia m = froxel_media_at(p, f, froxel_height_fog_mean(seg_a, seg_b));
+    vec3 centre_a = froxel_world_position(froxel, vec3(float(f.x) + 0.5f, float(f.y) + 0.5f, float(f.z)));
+    vec3 centre_b = froxel_world_position(froxel, vec3(float(f.x) + 0.5f, float(f.y) + 0.5f, float(f.z) + 1.0f));
+    FroxelMedia m = froxel_media_at(p, seg_a, seg_b, f, froxel_height_fog_mean(centre_a, centre_b));
     float half_width = 0.5f * length(froxel_world_position(froxel, vec3(f) + vec3(1.5f, 0.5f, 0.5f) + j) - p);
     vec3 S = froxel_other_in_scatter(p, seg_a, seg_b, half_width, view_dir, m);
     vec3 over_t = m.extinction > 0.0f ? S / m.extinction : vec3(0.0f);
@@ -25,9 +30,10 @@ void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(
 
 // Blends the reprojected history (h_*) into this frame's values with the history weight
 // froxel.jitter.w. The radiance's history is dropped on frames where a point light moved,
-// switched or dimmed (froxel.exposure.w bit 0: no trail), the media's where the fog
-// volumes changed (bit 1); a non-finite history is never used.
-void froxel_blend_history(vec4 h_media, vec4 h_radiance, BR_INOUT(vec4) media, BR_INOUT(vec4) radiance) {
+// switched or dimmed (froxel.exposure.w bit 0: no trail), the media's (and with them the
+// phase's) where the fog volumes changed (bit 1); a non-finite history is never used.
+void froxel_blend_history(vec4 h_media, vec4 h_radiance, vec3 h_phase, BR_INOUT(vec4) media,
+                          BR_INOUT(vec4) radiance, BR_INOUT(vec3) phase) {
     float w = froxel.jitter.w;
     bool finite_history = true;
     for (int c = 0; c < 4; ++c)
@@ -48,7 +54,17 @@ void froxel_blend_history(vec4 h_media, vec4 h_radiance, BR_INOUT(vec4) media, B
     float wc = keep_media ? (1.0f - w) * media.w : 1.0f;
     vec3 light = c_light;
     if (keep_light) light = wh + wc > 0.0f ? (h_light * wh + c_light * wc) / (wh + wc) : mix(c_light, h_light, w);
-    if (keep_media) media = mix(media, h_media, w);
+    // The phase belongs to the scattering it weights: blend it weighted by each side's
+    // scattering, as the media are blended. A froxel the jitter finds half inside a volume
+    // keeps the volume's phase on the frames its sample misses (the isotropic 0 of empty
+    // space would otherwise scale the directional lights' in-scatter of the accumulated
+    // media by the wrong lobe, most in thick slices: the low presets).
+    if (keep_media) {
+        float sh = w * br_luminance(vec3(h_media));
+        float sc = (1.0f - w) * br_luminance(vec3(media));
+        if (sh + sc > 0.0f) phase = (h_phase * sh + phase * sc) / (sh + sc);
+        media = mix(media, h_media, w);
+    }
     float visibility = mix(radiance.w, h_radiance.w, w);
     radiance = vec4(light, visibility);
     media = froxel_sanitize(media);

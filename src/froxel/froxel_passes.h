@@ -21,6 +21,7 @@ struct FroxelPassResources {
     gpu::Image& radiance;
     gpu::Image& prev_media;  // last frame's, the history
     gpu::Image& prev_radiance;
+    gpu::Image& prev_phase;
     gpu::Image& phase;
     gpu::Image& scatter;     // in-scatter, then integrated light
     gpu::Image& extinction;  // extinction, then transmittance

@@ -380,6 +380,7 @@ FroxelPassResources FroxelVolume::pass_resources(core::PassResources& g) {
             g.image(radiance_),
             g.history(media_),
             g.history(radiance_),
+            g.history(phase_),
             g.image(phase_),
             g.image(scatter_),
             g.image(extinction_),
@@ -439,7 +440,8 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
     froxel_depth_ = image("froxel depth", VK_FORMAT_R32_SFLOAT, columns, Lifetime::transient);
     media_ = image("froxel media", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::history);
     radiance_ = image("froxel radiance", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::history);
-    phase_ = image("froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_, Lifetime::transient);
+    // The phase follows the media's history (populate blends it weighted by scattering).
+    phase_ = image("froxel phase", VK_FORMAT_R8G8B8A8_UNORM, grid_, Lifetime::history);
     scatter_ =
         image("froxel in-scatter", VK_FORMAT_R16G16B16A16_SFLOAT, grid_, Lifetime::transient);
     extinction_ =
@@ -462,6 +464,7 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
             b.read(in.cascades);
             b.read_history(media_);
             b.read_history(radiance_);
+            b.read_history(phase_);
             b.write(media_);
             b.write(radiance_);
             b.write(phase_);

@@ -15,6 +15,7 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
                   {"cascades", &cascades, rec.context().nearest_clamp_sampler()},
                   {"prev_media", &r.prev_media},
                   {"prev_radiance", &r.prev_radiance},
+                  {"prev_phase", &r.prev_phase},
                   {"out_media", &r.media},
                   {"out_radiance", &r.radiance},
                   {"out_phase", &r.phase},
