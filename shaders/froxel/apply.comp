@@ -1,36 +1,4 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Froxel apply: the fog layer, per pixel the integrated volume at its depth (the sky at the
-// volume's far end): the light it adds in front (L) and the transmittance to it (T), which
-// the composite applies as colour T + L (later passes read the layer first). Filtered with
-// a cubic B-spline across the screen (four trilinear taps), linear in depth, so froxel
-// edges do not show.
-#include "froxel/froxel_common.glsl"
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(set = 0, binding = 1) uniform sampler3D integrated_scatter;
-layout(set = 0, binding = 2) uniform sampler3D integrated_transmittance;
-layout(r32f, set = 0, binding = 3) readonly uniform image2D scene_depth;  // reverse-Z
-// The layer: rgb L (pre-exposed, as the colour), a the slice the pixel's depth falls in;
-// rgb T.
-layout(rgba16f, set = 0, binding = 4) writeonly uniform image2D fog_in_scatter;
-layout(rgba16f, set = 0, binding = 5) writeonly uniform image2D fog_transmittance;
-
-void br_integrated(vec3 uvw, out vec3 L, out vec3 T) {
-    L = textureLod(integrated_scatter, uvw, 0.0f).rgb;
-    T = textureLod(integrated_transmittance, uvw, 0.0f).rgb;
-}
-#include "shared/froxel_apply_body.h"
-
-void main() {
-    ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
-    if (pixel.x >= int(froxel.screen.x) || pixel.y >= int(froxel.screen.y)) return;
-    vec3 L;
-    vec3 T;
-    vec2 centre = vec2(pixel) + vec2(0.5f);
-    float device_depth = imageLoad(scene_depth, pixel).r;
-    froxel_lookup(centre, device_depth, L, T);
-    float slice = floor(clamp(froxel_z01_from_depth(froxel.depth, froxel_scene_depth(froxel, centre, device_depth)),
-                              0.0f, 1.0f) * float(froxel.grid.z));
-    imageStore(fog_in_scatter, pixel, vec4(min(L, vec3(65504.0f)), min(slice, float(froxel.grid.z) - 1.0f)));
-    imageStore(fog_transmittance, pixel, vec4(T, 1.0f));
-}
+// Froxel apply without an atmosphere.
+#include "froxel/apply_main.glsl"

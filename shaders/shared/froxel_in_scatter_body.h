@@ -19,6 +19,28 @@ vec3 froxel_light_illuminance(vec3 p, vec3 l, vec3 e) {
 #endif
 }
 
+#ifdef BR_FROXEL_ATMOSPHERE
+// The media's ambient from the sky at p (radiance scattered per unit of scattering towards
+// a viewer looking along view_dir): the sky irradiance table (all orders) as a uniform
+// upper hemisphere of radiance E / pi, for the sun and the moon, its share by the phase.
+vec3 froxel_sky_ambient(vec3 p, vec3 view_dir, vec3 phase) {
+    if (!(froxel.exposure.z > 0.5f)) return vec3(0.0f);
+    AtmosphereParams atm = br_atmosphere();
+    vec3 l = vec3(sky.sun_direction);
+    vec3 m = vec3(sky.moon_direction);
+    bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
+    float r = atm.radii.x + atmosphere_altitude_of(atm, p);
+    vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
+    float up = froxel_upper_share(phase, view_dir.y);
+    vec3 E = vec3(sky.sun_illuminance) *
+             br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, l) / length(c))));
+    if (moon)
+        E += vec3(sky.moon_illuminance) *
+             br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, m) / length(c))));
+    return E * (BR_INV_PI * up);
+}
+#endif
+
 // At p seen along view_dir, from the populate pass's media, radiance and phase there
 // (froxel_in_scatter: at froxel f's centre): in_scatter = (all in-scatter
 // per metre) / (RGB extinction), pre-exposed; extinction = RGB extinction (media plus, with
@@ -59,19 +81,7 @@ void froxel_in_scatter_at(vec3 p, vec3 view_dir, vec4 media, vec4 radiance, vec3
                                       (moon_key ? visibility : 1.0f) * moon_fog, unused);
     }
     sigma_t_rgb += air_extinction;
-    // The media's ambient from the sky: the sky irradiance table (all orders) as a uniform
-    // upper hemisphere of radiance E / pi, for the sun and the moon.
-    if (froxel.exposure.z > 0.5f) {
-        float r = atm.radii.x + atmosphere_altitude_of(atm, p);
-        vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
-        float up = froxel_upper_share(phase, view_dir.y);
-        vec3 E = vec3(sky.sun_illuminance) *
-                 br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, l) / length(c))));
-        if (moon)
-            E += vec3(sky.moon_illuminance) *
-                 br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, m) / length(c))));
-        S += sigma_s * E * (BR_INV_PI * up);
-    }
+    S += sigma_s * froxel_sky_ambient(p, view_dir, phase);
 #endif
     vec3 over_t = vec3(0.0f);
     for (int c = 0; c < 3; ++c) over_t[c] = sigma_t_rgb[c] > 0.0f ? S[c] / sigma_t_rgb[c] : 0.0f;

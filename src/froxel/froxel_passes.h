@@ -34,7 +34,8 @@ void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
                             atmosphere::AtmosphereLuts* atmosphere);
 void record_integrate_pass(gpu::Recorder& rec, FroxelPassResources& r);
 void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth,
-                       gpu::Image& fog_in_scatter, gpu::Image& fog_transmittance,
-                       std::uint32_t width, std::uint32_t height);
+                       gpu::Image& cascades, gpu::Image& fog_in_scatter,
+                       gpu::Image& fog_transmittance, std::uint32_t width, std::uint32_t height,
+                       atmosphere::AtmosphereLuts* atmosphere);
 
 }  // namespace brume::froxel

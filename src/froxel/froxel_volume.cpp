@@ -503,13 +503,15 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
             b.read(scatter_);
             b.read(extinction_);
             b.read(in.depth);
+            b.read(in.cascades);
             b.write(in.in_scatter);
             b.write(in.transmittance);
         },
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
-            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.in_scatter),
-                              g.image(inputs_.transmittance), width_, height_);
+            record_apply_pass(rec, r, g.image(inputs_.depth), g.image(inputs_.cascades),
+                              g.image(inputs_.in_scatter), g.image(inputs_.transmittance), width_,
+                              height_, frame_->atmosphere);
             changed_ = 0;
         });
 }

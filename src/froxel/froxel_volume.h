@@ -5,7 +5,8 @@
 // and the cascades' light visibility at a jittered point, accumulated over frames),
 // in-scatter & extinction (the directional lights through the phase function, the
 // atmosphere's air; never accumulated), integrate (front to back per column) and apply
-// (the fog layer: the volume at each pixel's depth, which the composite applies).
+// (the fog layer: the volume at each pixel's depth, which the composite applies; the
+// analytic height fog exact along each pixel's ray and continued beyond the far end).
 //
 // The class owns the volume's images and history; it reads the host's depth and shadow
 // cascades and records into the host's command buffer.

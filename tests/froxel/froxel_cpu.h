@@ -72,9 +72,9 @@ struct FroxelCpu {
         return (
             *cascade_texels)[(std::size_t(t.z) * res + std::size_t(t.y)) * res + std::size_t(t.x)];
     }
-    void br_integrated(vec3 uvw, vec3& L, vec3& T) const {
-        L = vec3(integrated_scatter->sample(uvw));
-        T = vec3(integrated_transmittance->sample(uvw));
+    void br_integrated(vec3 uvw, vec4& L, vec4& T) const {
+        L = integrated_scatter->sample(uvw);
+        T = integrated_transmittance->sample(uvw);
     }
     static bool isnan(float x) { return std::isnan(x); }
     static bool isinf(float x) { return std::isinf(x); }

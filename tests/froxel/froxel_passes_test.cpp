@@ -186,7 +186,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     // read the GPU's in-scatter: re-run those on the CPU, slice by slice.
     const shd::Volume4 L = shd::read_volume(ctx(), fv.integrated_scatter());
     const shd::Volume4 T = shd::read_volume(ctx(), fv.integrated_transmittance());
-    float worst_L = 0.0f, worst_T = 0.0f;
+    float worst_L = 0.0f, worst_T = 0.0f, worst_A = 0.0f;
     float L_max = 0.0f;
     for (std::size_t i = 0; i < L.texels.size(); ++i)
         if (i % 4 != 3) L_max = std::max(L_max, L.texels[i]);
@@ -211,12 +211,21 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
                     worst_L = std::max(worst_L, rel(L.at(f)[c], acc_L[c], 1e-3f * L_max));
                     worst_T = std::max(worst_T, std::abs(T.at(f)[c] - acc_T[c]));
                 }
+                // The alphas: the height fog's own share along the column (closed form),
+                // its last value repeated beyond the column's depth like L and T.
+                float A = 1.0f, one_minus_A = 0.0f;
+                if (count > 0)
+                    cpu.froxel_column_height_fog(col, std::min(z, count - 1), mpd, A, one_minus_A);
+                worst_A = std::max(worst_A, std::abs(T.at(f).w - A));
+                worst_A = std::max(worst_A, rel(L.at(f).w, one_minus_A, 1e-6f));
             }
         }
     EXPECT_LT(worst_L, 4e-3f);  // two half-float roundings (in-scatter, then the sum)
     EXPECT_LT(worst_T, 2e-3f);
+    EXPECT_LT(worst_A, 2e-3f);  // one half-float rounding (2^-11 relative) and float sums
 
-    // Apply: the lit colour (before the pass) seen through the GPU's integrated volume.
+    // Apply: the lit colour (before the pass) seen through the GPU's integrated volume, its
+    // height fog made exact per pixel and continued beyond the volume (froxel_apply).
     const io::ImageRGBA32F out = test::read_radiance(host);
     cpu.integrated_scatter = &L;
     cpu.integrated_transmittance = &T;
@@ -231,7 +240,7 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     for (std::uint32_t y = 0; y < out.height; ++y)
         for (std::uint32_t x = 0; x < out.width; ++x) {
             glm::vec3 l, t;
-            cpu.froxel_lookup(glm::vec2(x, y) + glm::vec2(0.5f), depth.at(x, y)[0], l, t);
+            cpu.froxel_apply(glm::vec2(x, y) + glm::vec2(0.5f), depth.at(x, y)[0], l, t);
             const float slice =
                 std::floor(std::clamp(shd::froxel_z01_from_depth(
                                           cpu.froxel.depth, shd::froxel_scene_depth(
@@ -252,9 +261,9 @@ TEST_F(FroxelPasses, EachPassMatchesItsSharedCodeOnTheCpu) {
     EXPECT_LT(worst_aov, 5e-3f);  // the AOVs: the same lookup, in half floats
     std::printf(
         "froxel %ux%ux%u: depth %.1e, media %.1e, radiance %.1e, visibility %.1e, phase %.1e, "
-        "integrated L %.1e T %.1e, apply %.1e\n",
+        "integrated L %.1e T %.1e height fog share %.1e, apply %.1e\n",
         grid.x, grid.y, grid.z, worst_depth, worst_media, worst_radiance, worst_visibility,
-        worst_phase, worst_L, worst_T, worst_apply);
+        worst_phase, worst_L, worst_T, worst_A, worst_apply);
 }
 
 }  // namespace
