@@ -19,7 +19,8 @@
 // is given: the populate pass passes its exact mean over the segment
 // (froxel_height_fog_mean), so that however fast it falls off within a slice the froxels'
 // optical depth is the analytic one; a fog volume's is the share of the segment inside it
-// (froxel_volume_overlap) times its density in the middle of that share, exact for
+// (froxel_volume_overlap) times its density at a point of that share (p's place along the
+// segment mapped into it, so the jitter averages a falloff or a texture over it), exact for
 // homogeneous volumes.
 struct FroxelMedia {
     vec3 scattering;
@@ -101,6 +102,9 @@ FroxelMedia froxel_media_at(vec3 p, vec3 seg_a, vec3 seg_b, ivec3 f, float heigh
         phase_sum += vec3(froxel.height_fog_phase) * w;
         phase_weight += w;
     }
+    // Where p lies along the segment, in [0, 1].
+    vec3 seg = seg_b - seg_a;
+    float along = dot(seg, seg) > 0.0f ? clamp(dot(p - seg_a, seg) / dot(seg, seg), 0.0f, 1.0f) : 0.5f;
     uint bin = froxel_volume_bin(f);
     uint listed = br_volume_bin_count(bin);
     float slice = float(f.z);
@@ -112,7 +116,9 @@ FroxelMedia froxel_media_at(vec3 p, vec3 seg_a, vec3 seg_b, ivec3 f, float heigh
             vec2 span;
             float share = froxel_volume_overlap(v, seg_a, seg_b, span);
             if (!(share > 0.0f)) continue;
-            density = share * fog_volume_density(v, mix(seg_a, seg_b, 0.5f * (span.x + span.y)));
+            // The density (a falloff's ramp, a texture) where the sample point's place along
+            // the segment falls within the overlap: the overlap's mean over the jitter.
+            density = share * fog_volume_density(v, mix(seg_a, seg_b, mix(span.x, span.y, along)));
         } else {
             if (!fog_volume_contains(v, p)) continue;
             density = fog_volume_density(v, p);
