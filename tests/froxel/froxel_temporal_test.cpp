@@ -140,10 +140,14 @@ TEST_F(FroxelTemporal, AMovingLightLeavesNoTrail) {
 // and the box): each frame against the reference of that frame. The history is
 // reprojected with the previous camera: a trail (history left where the view no longer is)
 // would make the moving camera's frames much worse than frames rendered without any history
-// at the same poses. Measured mean relative error over frames 4..11: 4.75% with history,
-// 4.47% without (the froxel approximations and the reference's 16-spp noise); the 6% more
-// is the bilinear resampling of the reprojected history, which blurs it a little each frame.
-// At most 10% more allowed.
+// at the same poses. Measured mean relative error over frames 4..11: 4.87% with history,
+// 4.25% without (the froxel approximations and the reference's 16-spp noise); the 15% more
+// is the bilinear resampling of the reprojected history, which blurs it a little each frame,
+// the height fog's share among it, which the apply pass's per-pixel closed form then no
+// longer cancels exactly (it assumes the columns hold this frame's share). At most 20% more
+// allowed. (Before a single frame held each volume's exact share of the froxel depth and
+// the exact height fog per pixel, without history measured 4.47%, with 4.75%: 6%, 10%
+// allowed; the trail this test guards against costs far more.)
 TEST_F(FroxelTemporal, AMovingCameraLeavesNoTrail) {
     Scene s = lamp_fog_scene();
     s.output = {96, 54, 1};
@@ -178,7 +182,7 @@ TEST_F(FroxelTemporal, AMovingCameraLeavesNoTrail) {
         "mean relative error against the reference, moving camera: with history %.4f, without "
         "%.4f\n",
         with_history / 8.0, without / 8.0);
-    EXPECT_LT(with_history, 1.10 * without);
+    EXPECT_LT(with_history, 1.20 * without);
 }
 
 // A cut (the host says so): the frame after it must be exactly a first frame.

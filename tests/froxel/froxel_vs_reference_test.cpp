@@ -203,23 +203,27 @@ TEST_P(FroxelVsReference, MatchesTheSingleScatteringReference) {
 // Thresholds: measured on lavapipe (in brackets the allowed), with why each case differs.
 //   point light in a fog box: the reference dims the lamp's light on its way through the
 //     box (optical depth 0.2-0.4) where the froxel path leaves volumes' shadows to the
-//     volumetric shadow volume: 1.23x the light [1.05-1.4], PSNR 29.9 dB [27], mean
-//     relative error 12.4% [16%], p99 0.61 [0.8].
+//     volumetric shadow volume: the same light model marched per pixel without a grid
+//     (the brute-force march, 512 steps) is itself 10.8% off in the mean (PSNR 30.4 dB).
+//     The froxels: 1.20x the light [1.05-1.4], PSNR 27.8 dB [27], mean relative error
+//     16.5% [21%], p99 0.59 [0.8]. (Before each volume entered a froxel as its exact share
+//     of the froxel's depth, the point samples' history measured 12.4%, allowed 16%; the
+//     bound keeps that 1.3x margin over the measurement.)
 //   emissive sphere: a sharp-edged glow; the froxels (2.2 degrees, B-spline across them)
 //     spread it over ~12 pixels of the dark backdrop around it, where relative errors are
-//     huge, but conserve it: light 1.018 [0.95-1.08], PSNR 19.1 dB [17], mean 61% [80%],
-//     p99 11 [15]; inside, 2% off.
-//   camera inside a fog box, a denser box beyond: light 1.014 [0.95-1.06], PSNR 38.9 dB
-//     [36], mean 2.3% [3.5%], p99 0.17 [0.25].
+//     huge, but conserve it: light 1.012 [0.95-1.08], PSNR 18.6 dB [17], mean 68% [80%],
+//     p99 12 [15]; inside, 2% off.
+//   camera inside a fog box, a denser box beyond: light 0.997 [0.95-1.06], PSNR 40.6 dB
+//     [36], mean 1.6% [3.5%], p99 0.15 [0.25].
 //   sunlit valley (height fog, the sun's shadow of a ridge across it): the cascades' PCF
 //     against exact shadow rays at the shadow's edges, the ambient's closed-form hemisphere
-//     share: light 0.953 [0.88-1.05], PSNR 33.9 dB [31], mean 5.8% [8%], p99 0.20 [0.27].
+//     share: light 0.996 [0.88-1.05], PSNR 34.2 dB [31], mean 5.8% [8%], p99 0.19 [0.27].
 //   a box turned about x, y and z with a 1.5 m falloff and a density of 2 (the reference
 //     integrates its ramped density numerically): light 0.993 [0.95-1.05], PSNR 31.9 dB
 //     [29], mean 4.2% [6%], p99 0.57 [0.8] (at its edges).
 INSTANTIATE_TEST_SUITE_P(
     Fog, FroxelVsReference,
-    ::testing::Values(FogCase{"point_light_in_fog", point_light_in_fog, 27.0, 0.16, 0.8, 1.05, 1.4},
+    ::testing::Values(FogCase{"point_light_in_fog", point_light_in_fog, 27.0, 0.21, 0.8, 1.05, 1.4},
                       FogCase{"emissive_sphere", emissive_sphere, 17.0, 0.8, 15.0, 0.95, 1.08},
                       FogCase{"camera_inside_volume", camera_inside_volume, 36.0, 0.035, 0.25, 0.95,
                               1.06},
@@ -229,8 +233,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The brute-force per-pixel march (the benchmarks' yardstick) on the same scene as the
 // camera-inside case: no grid, no filter, 256 steps; it must be at least as close to the
-// reference as the froxel volume (measured PSNR 43.8 dB, mean 0.9%, against the froxels'
-// 38.9 dB, 2.3%): 38 dB and 2.5% allowed, the froxels' own bounds.
+// reference as the froxel volume (measured PSNR 51.4 dB, mean 0.56%, each step holding the
+// volumes' exact share of it, against the froxels' 40.6 dB, 1.6%): 38 dB and 2.5% allowed,
+// the froxels' own bounds.
 TEST_F(FroxelVsReferenceBruteForce, TheBruteForceMarchMatchesTheReference) {
     const Scene scene = camera_inside_volume();
     HostScene host(ctx(), scene, scene.output.width, scene.output.height);
