@@ -234,7 +234,9 @@ TEST_F(VolumetricsContextTest, ForwardZAndASeparateOutputGiveTheHostsPicture) {
     // (measured: worst 9.6e-4, mean 7.5e-6; a 1% depth error gives 1.2e-2 and 7.6e-4).
     EXPECT_LT(worst, 2e-3);
     EXPECT_LT(mean, 1e-4);
-    EXPECT_GT(fog / (3.0 * w * h), 0.05)
+    // Measured 0.033: the demo scene's 8 m scale-height fog along each pixel's own ray (at
+    // 64 x 36 and quality low the froxel columns alone, 4 x 3 of them, overstated it: 0.06).
+    EXPECT_GT(fog / (3.0 * w * h), 0.02)
         << "the scene must have visible fog and sky, or this test shows nothing";
 }
 
