@@ -74,10 +74,10 @@ TEST(Reflection, NamesEachBindingByItsVariableOrElseItsBlockTypeInSnakeCase) {
     // `buffer Samples { float samples[]; };` has no instance name: its block type names it.
     EXPECT_THAT(binding_names(reflect_spirv(find_shader("tests/volume_probe"), "volume")),
                 ElementsAre("volume_out", "volume_in", "samples"));
-    EXPECT_THAT(
-        binding_names(reflect_spirv(find_shader("froxel/populate"), "populate")),
-        ElementsAre("froxel", "volumes", "lights", "sky", "cascades", "prev_media", "prev_radiance",
-                    "out_media", "out_radiance", "out_phase", "bins", "bin_entries", "density"));
+    EXPECT_THAT(binding_names(reflect_spirv(find_shader("froxel/populate"), "populate")),
+                ElementsAre("froxel", "volumes", "lights", "sky", "cascades", "prev_media",
+                            "prev_radiance", "out_media", "out_radiance", "out_phase", "bins",
+                            "bin_entries", "density", "prev_phase"));
 }
 
 TEST(Reflection, SnakeCaseOfBlockTypeNames) {
