@@ -21,6 +21,7 @@ struct FroxelPassResources {
     gpu::Image& radiance;
     gpu::Image& prev_media;  // last frame's, the history
     gpu::Image& prev_radiance;
+    gpu::Image& prev_phase;
     gpu::Image& phase;
     gpu::Image& scatter;     // in-scatter, then integrated light
     gpu::Image& extinction;  // extinction, then transmittance
@@ -34,7 +35,8 @@ void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
                             gpu::Image& shadow_optical_depth);
 void record_integrate_pass(gpu::Recorder& rec, FroxelPassResources& r);
 void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth,
-                       gpu::Image& fog_in_scatter, gpu::Image& fog_transmittance,
-                       std::uint32_t width, std::uint32_t height);
+                       gpu::Image& cascades, gpu::Image& fog_in_scatter,
+                       gpu::Image& fog_transmittance, std::uint32_t width, std::uint32_t height,
+                       atmosphere::AtmosphereLuts* atmosphere);
 
 }  // namespace brume::froxel
