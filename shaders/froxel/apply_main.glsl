@@ -41,7 +41,7 @@ void br_integrated(vec3 uvw, out vec4 L, out vec4 T) {
     T = textureLod(integrated_transmittance, uvw, 0.0f);
 }
 #include "shared/sky_pass_body.h"
-#include "shared/froxel_in_scatter_body.h"
+#include "shared/froxel_light_body.h"
 #include "shared/froxel_apply_body.h"
 
 void main() {

@@ -1,8 +1,9 @@
 // The apply pass's work per pixel, shared with its CPU reference: the lookup of the
 // integrated volume, its height fog made exact along the pixel's own ray, and the height
 // fog beyond the volume's far end. A function body header, included after
-// froxel_in_scatter_body.h and sky_pass_body.h; the includer has `FroxelConstants froxel`
-// and `SkyConstants sky` and defines
+// froxel_light_body.h (or froxel_in_scatter_body.h, which includes it) and
+// sky_pass_body.h; the includer has `FroxelConstants froxel` and `SkyConstants sky` and
+// defines
 //   void br_integrated(vec3 uvw, out vec4 L, out vec4 T);   trilinear, clamped to the edge
 // (rgb the integrated light and transmittance, alphas the height fog's own 1 - A and A
 // along the columns: integrate.comp).

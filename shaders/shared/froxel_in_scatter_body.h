@@ -7,42 +7,7 @@
 // (the volumetric shadow volume: shared/shadow_volume.h), and includes
 // shared/shadow_volume_sample_body.h first.
 
-// A directional light's illuminance at p: at the top of the atmosphere times the
-// transmittance to it (the planet hides it below the horizon), or the scene's constant.
-vec3 froxel_light_illuminance(vec3 p, vec3 l, vec3 e) {
-#ifdef BR_FROXEL_ATMOSPHERE
-    AtmosphereParams atm = br_atmosphere();
-    float r = atmosphere_clamp_radius(atm, atm.radii.x + atmosphere_altitude_of(atm, p));
-    vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
-    return e * atmosphere_transmittance_to_sun(atm, r, atmosphere_clamp_cosine(dot(c, l) / length(c)));
-#else
-    BR_UNUSED(p);
-    BR_UNUSED(l);
-    return e;
-#endif
-}
-
-#ifdef BR_FROXEL_ATMOSPHERE
-// The media's ambient from the sky at p (radiance scattered per unit of scattering towards
-// a viewer looking along view_dir): the sky irradiance table (all orders) as a uniform
-// upper hemisphere of radiance E / pi, for the sun and the moon, its share by the phase.
-vec3 froxel_sky_ambient(vec3 p, vec3 view_dir, vec3 phase) {
-    if (!(froxel.exposure.z > 0.5f)) return vec3(0.0f);
-    AtmosphereParams atm = br_atmosphere();
-    vec3 l = vec3(sky.sun_direction);
-    vec3 m = vec3(sky.moon_direction);
-    bool moon = sky.moon_illuminance.x + sky.moon_illuminance.y + sky.moon_illuminance.z > 0.0f;
-    float r = atm.radii.x + atmosphere_altitude_of(atm, p);
-    vec3 c = vec3(p.x, atm.radii.x + (atm.scene.x + p.y), p.z);
-    float up = froxel_upper_share(phase, view_dir.y);
-    vec3 E = vec3(sky.sun_illuminance) *
-             br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, l) / length(c))));
-    if (moon)
-        E += vec3(sky.moon_illuminance) *
-             br_sky_irradiance_lut(atmosphere_sky_irradiance_uv(atm, r, atmosphere_clamp_cosine(dot(c, m) / length(c))));
-    return E * (BR_INV_PI * up);
-}
-#endif
+#include "shared/froxel_light_body.h"
 
 // At p seen along view_dir, from the populate pass's media, radiance and phase there
 // (froxel_in_scatter: at froxel f's centre): in_scatter = (all in-scatter
