@@ -24,7 +24,9 @@ set(allowed_assets "scene;voxel;core;gpu;io")
 # The demo host feeds the context through its public API (brume/volumetrics.h), as an
 # engine does; it records its own passes with the gpu layer.
 set(allowed_demo "core;gpu;io;scene")
-set(allowed_reference "demo;froxel;atmosphere;world;voxel;core;gpu;io;scene")
+# The reference builds the world volume's voxel fog on the CPU with the asset pipeline's block
+# encoders, the ones the GPU's runtime compression matches (reference/voxel_fog_world.h).
+set(allowed_reference "demo;froxel;atmosphere;assets;world;voxel;core;gpu;io;scene")
 set(allowed_compare "io;gpu")
 set(allowed_app "demo;reference;compare;context;composite;atmosphere;assets;world;voxel;core;gpu;io;scene")
 

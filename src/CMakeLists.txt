@@ -65,7 +65,7 @@ target_link_libraries(brume_atmosphere_model PUBLIC brume_atmosphere PRIVATE fmt
 brume_folder_library(brume_demo demo)
 target_link_libraries(brume_demo PUBLIC brume_context brume_scene PRIVATE brume_io fmt::fmt TBB::tbb Threads::Threads)
 brume_folder_library(brume_reference reference)
-target_link_libraries(brume_reference PUBLIC brume_demo brume_scene brume_world brume_voxel PRIVATE brume_io fmt::fmt TBB::tbb Threads::Threads)
+target_link_libraries(brume_reference PUBLIC brume_demo brume_scene brume_world brume_voxel PRIVATE brume_assets brume_io fmt::fmt TBB::tbb Threads::Threads)
 # The asset pipeline: VDB import, recipes, distance fields, tiling, block encoders, noise.
 brume_folder_library(brume_assets assets)
 target_link_libraries(brume_assets PUBLIC brume_voxel brume_core

@@ -16,14 +16,6 @@ namespace {
 constexpr std::uint32_t T = shd::FOG_TILE_TEXELS;
 constexpr std::uint64_t layer8_bytes = shd::FOG_TILE_BLOCKS * 8u;  // one BC1 or BC4 tile
 
-// Tiles per axis of an atlas of `count` slots: a cube as near as whole tiles allow, so that
-// no axis of the 3D image outgrows the device's limit before the others.
-glm::uvec3 atlas_shape(std::uint32_t count) {
-    std::uint32_t n = std::max(1u, std::uint32_t(std::ceil(std::cbrt(double(count)) - 1e-9)));
-    while (n * n * n < count) ++n;
-    return {n, n, (count + n * n - 1) / (n * n)};
-}
-
 gpu::Image layer_image(gpu::Context& context, const char* name, VkFormat format, glm::uvec3 tiles) {
     gpu::ImageDesc d;
     d.name = name;
@@ -45,6 +37,22 @@ std::string cell_name(const WorldVolumeSettings& s, std::size_t index) {
 
 }  // namespace
 
+glm::uvec3 atlas_shape(std::uint32_t count) {
+    std::uint32_t n = std::max(1u, std::uint32_t(std::ceil(std::cbrt(double(count)) - 1e-9)));
+    while (n * n * n < count) ++n;
+    return {n, n, (count + n * n - 1) / (n * n)};
+}
+
+shd::GpuWorldVolume world_volume_constants(const WorldVolumeSettings& settings) {
+    shd::GpuWorldVolume c{};
+    c.origin_cell = glm::vec4(settings.origin_m, settings.cell_size_m);
+    c.cells = glm::uvec4(settings.cells, settings.atlas_tiles);
+    c.atlas_tiles = glm::uvec4(atlas_shape(settings.atlas_tiles), 0u);
+    const float voxel = world_voxel_size(settings);
+    c.encoding = glm::vec4(shd::WORLD_DISTANCE_RANGE_VOXELS * voxel, voxel, 0.0f, 0.0f);
+    return c;
+}
+
 WorldAtlas::WorldAtlas(gpu::Context& context, core::FrameRing& ring,
                        const WorldVolumeSettings& settings, std::uint32_t model_atlas_tiles)
     : context_(context), ring_(ring), settings_(settings) {
@@ -61,11 +69,7 @@ WorldAtlas::WorldAtlas(gpu::Context& context, core::FrameRing& ring,
                 "world volume: an atlas of {} x {} x {} tiles needs 3D images of {} texels, the "
                 "device allows {}",
                 t.x, t.y, t.z, std::max({t.x, t.y, t.z}) * T, limit));
-    constants_.origin_cell = glm::vec4(settings.origin_m, settings.cell_size_m);
-    constants_.cells = glm::uvec4(settings.cells, settings.atlas_tiles);
-    constants_.atlas_tiles = glm::uvec4(tiles, 0u);
-    const float voxel = world_voxel_size(settings);
-    constants_.encoding = glm::vec4(shd::WORLD_DISTANCE_RANGE_VOXELS * voxel, voxel, 0.0f, 0.0f);
+    constants_ = world_volume_constants(settings);
 
     gpu::ImageDesc ind;
     ind.name = "world indirection";

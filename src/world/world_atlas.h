@@ -31,6 +31,14 @@ namespace brume::world {
 // 2 MiB, the compressed tiles of some twenty models of a few hundred metres.
 inline constexpr std::uint32_t default_model_atlas_tiles = 512;
 
+// Tiles per axis of an atlas of `count` slots: a cube as near as whole tiles allow, so that
+// no axis of the 3D image outgrows the device's limit before the others.
+glm::uvec3 atlas_shape(std::uint32_t count);
+
+// The sampling function's and the composite's constants of a world of these settings (what
+// WorldAtlas::constants() holds), for a CPU build of the same world (the reference renderer).
+shd::GpuWorldVolume world_volume_constants(const WorldVolumeSettings& settings);
+
 // A model tile a tile write reads: which write and instance need it (for messages).
 struct ModelTileNeed {
     std::uint32_t model = 0;  // ModelRecord::index
