@@ -28,6 +28,7 @@
 #include "app/inspect_job.h"
 #include "app/noise_job.h"
 #include "app/render_job.h"
+#include "app/world_job.h"
 #include "brume/error.h"
 #include "brume/gpu.h"
 #include "brume/version.h"
@@ -287,6 +288,16 @@ int main(int argc, char** argv) {
         ->required();
     add_device_options(atmosphere);
 
+    auto* world_cmd = app.add_subcommand(
+        "world",
+        "build a scene's world volume (its fog instances) on the CPU and write a map of its cells, "
+        "slices of its layers and a summary");
+    brume::WorldDumpOptions world_options;
+    world_cmd->add_option("scene", world_options.scene, "scene file with media.fog_instances")
+        ->required();
+    world_cmd->add_option("--dump", world_options.out_dir, "folder for the PNGs and summary.json")
+        ->required();
+
     auto* compare = app.add_subcommand(
         "compare", "compare two EXR images (B is the reference): PSNR, relative error, heatmap");
     std::string path_a, path_b, compare_out, noise_path;
@@ -427,6 +438,22 @@ int main(int argc, char** argv) {
             const auto files = brume::dump_atmosphere_luts(*ctx, scene, dump_dir);
             std::cout << fmt::format("wrote {} files to {}\n", files.size(), dump_dir);
             return validation_verdict(*ctx);
+        }
+        if (world_cmd->parsed()) {
+            const bool tty = isatty(STDERR_FILENO);
+            const auto report = brume::run_world_dump(
+                world_options, [tty](std::uint32_t written, std::uint32_t dirty) {
+                    // Every frame on a terminal, otherwise when a frame finishes the build.
+                    if (!tty && dirty != 0) return;
+                    std::fprintf(stderr, "%sworld: %u tiles written, %u cells to go%s",
+                                 tty ? "\r" : "", written, dirty, tty ? "   " : "\n");
+                    std::fflush(stderr);
+                });
+            if (tty) std::fprintf(stderr, "\n");
+            std::cout << report.summary;
+            std::cout << fmt::format("wrote {} files to {}\n", report.files.size(),
+                                     world_options.out_dir);
+            return 0;
         }
         if (compare->parsed()) {
             if (compare->count("--min-psnr")) thresholds.min_psnr_db = min_psnr;

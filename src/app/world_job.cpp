@@ -1,0 +1,238 @@
+#include "app/world_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "brume/error.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "scene/scene_file.h"
+#include "shared/fog_tile.h"
+
+namespace brume {
+
+using reference::WorldCellState;
+
+namespace {
+
+// The layers' bytes per voxel (talk: BC1 distance 0.5, BC5 density and extinction 1, BC3
+// albedo and noise type 1).
+constexpr double layer_bytes_per_texel = 2.5;
+// The extinction slices' log scale: from a thousandth of the thinnest fog a model of density
+// 1 gives (WORLD_K_MIN) to the densest the layers hold.
+constexpr double k_log_lo = shd::WORLD_K_MIN * 1e-3;
+constexpr double k_log_hi = double(shd::WORLD_DENSITY_MAX) * shd::WORLD_K_MAX;
+
+int rank(WorldCellState s) {
+    switch (s) {
+        case WorldCellState::own:
+            return 3;
+        case WorldCellState::shared:
+            return 2;
+        case WorldCellState::dropped:
+            return 1;
+        default:
+            return 0;
+    }
+}
+
+void put(io::ImageRGBA8& img, std::uint32_t x, std::uint32_t y, float r, float g, float b) {
+    std::uint8_t* p = img.at(x, y);
+    p[0] = std::uint8_t(std::lround(std::clamp(r, 0.0f, 1.0f) * 255.0f));
+    p[1] = std::uint8_t(std::lround(std::clamp(g, 0.0f, 1.0f) * 255.0f));
+    p[2] = std::uint8_t(std::lround(std::clamp(b, 0.0f, 1.0f) * 255.0f));
+    p[3] = 255;
+}
+
+// The four views of the decoded layers over one plane: `at(i, j)` the world position of
+// pixel (i, j), one pixel a voxel.
+struct SliceImages {
+    io::ImageRGBA8 density, extinction, distance, albedo;
+};
+
+template <typename At>
+SliceImages slice(const world::WorldVolumeField& field, glm::uvec2 size, At at) {
+    SliceImages s;
+    s.density = io::ImageRGBA8::make(size.x, size.y, {0, 0, 0, 255});
+    s.distance = s.albedo = s.density;
+    io::ImageR32F log_extinction = io::ImageR32F::make(size.x, size.y);
+    const float range = field.constants().encoding.x;  // the distance layer's +-range
+    for (std::uint32_t j = 0; j < size.y; ++j)
+        for (std::uint32_t i = 0; i < size.x; ++i) {
+            const shd::WorldFogSample f = field.sample(at(i, j));
+            const float d = io::srgb_oetf(f.density / shd::WORLD_DENSITY_MAX);
+            put(s.density, i, j, d, d, d);
+            log_extinction.pixels[std::size_t(j) * size.x + i] =
+                f.extinction > 0.0f ? float(std::clamp(std::log(f.extinction / k_log_lo) /
+                                                           std::log(k_log_hi / k_log_lo),
+                                                       0.0, 1.0))
+                                    : 0.0f;
+            // Diverging: inside the fog (negative) red, outside blue, white at the interface.
+            const float t = std::clamp(f.distance / range, -1.0f, 1.0f);
+            if (t < 0.0f)
+                put(s.distance, i, j, 1.0f, 1.0f + t, 1.0f + t);
+            else
+                put(s.distance, i, j, 1.0f - t, 1.0f - t, 1.0f);
+            if (f.density > 0.0f)
+                put(s.albedo, i, j, io::srgb_oetf(f.albedo.x), io::srgb_oetf(f.albedo.y),
+                    io::srgb_oetf(f.albedo.z));
+        }
+    s.extinction = io::heatmap(log_extinction, 1.0f);
+    return s;
+}
+
+}  // namespace
+
+std::uint32_t world_map_scale(glm::uvec3 cells) {
+    return std::max(1u, 512u / std::max(cells.x, cells.z));
+}
+
+WorldCellState world_column_state(const reference::VoxelFogWorld& world, std::uint32_t x,
+                                  std::uint32_t z) {
+    const glm::uvec3 c = world.settings.cells;
+    WorldCellState best = WorldCellState::empty;
+    for (std::uint32_t y = 0; y < c.y; ++y) {
+        const WorldCellState s = world.cells[(std::size_t(z) * c.y + y) * c.x + x];
+        if (rank(s) > rank(best)) best = s;
+    }
+    return best;
+}
+
+WorldDumpReport run_world_dump(const WorldDumpOptions& options,
+                               const std::function<void(std::uint32_t, std::uint32_t)>& progress) {
+    const Scene scene = scene::load_scene_file(options.scene);
+    if (scene.media.fog_instances.empty())
+        throw Error(fmt::format("{}: media.fog_instances: none: the scene has no world volume",
+                                scene.source));
+    io::prepare_output_dir(options.out_dir, "--dump");
+    reference::VoxelFogBuildOptions build;
+    build.camera = scene.camera.position;
+    build.progress = progress;
+    const reference::VoxelFogWorld world =
+        reference::build_voxel_fog_world(scene, WorldVolumeSettings{}, build);
+    const WorldVolumeSettings& s = world.settings;
+
+    WorldDumpReport report;
+    namespace fs = std::filesystem;
+    const fs::path dir(options.out_dir);
+    auto write = [&](const std::string& name, const io::ImageRGBA8& img) {
+        const std::string path = (dir / name).string();
+        io::write_png(path, img);
+        report.files.push_back(path);
+    };
+
+    // The top-down map: x to the right, z down, each column its most allocated cell.
+    const std::uint32_t mag = world_map_scale(s.cells);
+    io::ImageRGBA8 map = io::ImageRGBA8::make(s.cells.x * mag, s.cells.z * mag, {0, 0, 0, 255});
+    std::uint32_t by_state[4] = {0, 0, 0, 0};
+    for (const WorldCellState c : world.cells) ++by_state[int(c)];
+    for (std::uint32_t y = 0; y < map.height; ++y)
+        for (std::uint32_t x = 0; x < map.width; ++x) {
+            const std::uint8_t* rgb =
+                world_map_colours[int(world_column_state(world, x / mag, y / mag))];
+            std::uint8_t* p = map.at(x, y);
+            std::copy_n(rgb, 3, p);
+            p[3] = 255;
+        }
+    write("cells_map.png", map);
+
+    // The slices: horizontal through the lowest, middle and highest cell layers that hold
+    // fog, and one vertical (x, y) through the middle of the fog's z extent; one pixel a voxel.
+    glm::uvec3 lo(~0u), hi(0u);
+    for (std::uint32_t i = 0; i < world.cells.size(); ++i) {
+        if (world.cells[i] == WorldCellState::empty) continue;
+        const glm::uvec3 c(i % s.cells.x, (i / s.cells.x) % s.cells.y, i / (s.cells.x * s.cells.y));
+        lo = glm::min(lo, c);
+        hi = glm::max(hi, c);
+    }
+    if (lo.x > hi.x) lo = hi = s.cells / 2u;  // no fog: the middle of the grid
+    const float voxel = s.cell_size_m / float(shd::FOG_TILE_SPAN);
+    const glm::uvec3 voxels = s.cells * shd::FOG_TILE_SPAN;
+    std::vector<std::uint32_t> layers{lo.y, (lo.y + hi.y) / 2, hi.y};
+    layers.erase(std::unique(layers.begin(), layers.end()), layers.end());
+    auto write_slice = [&](const std::string& name, const SliceImages& img) {
+        write(name + "_density.png", img.density);
+        write(name + "_extinction.png", img.extinction);
+        write(name + "_distance.png", img.distance);
+        write(name + "_albedo.png", img.albedo);
+    };
+    for (const std::uint32_t layer : layers) {
+        const float y = s.origin_m.y + (float(layer) + 0.5f) * s.cell_size_m;
+        write_slice(
+            fmt::format("slice_y{:.0f}m", y),
+            slice(*world.field, {voxels.x, voxels.z}, [&](std::uint32_t i, std::uint32_t j) {
+                return glm::vec3(s.origin_m.x + (float(i) + 0.5f) * voxel, y,
+                                 s.origin_m.z + (float(j) + 0.5f) * voxel);
+            }));
+    }
+    const float z = s.origin_m.z + 0.5f * float(lo.z + hi.z + 1) * s.cell_size_m;
+    write_slice(fmt::format("slice_z{:.0f}m", z),
+                slice(*world.field, {voxels.x, voxels.y}, [&](std::uint32_t i, std::uint32_t j) {
+                    // Image rows from the top of the grid down.
+                    return glm::vec3(s.origin_m.x + (float(i) + 0.5f) * voxel,
+                                     s.origin_m.y + (float(voxels.y - j) - 0.5f) * voxel, z);
+                }));
+
+    const FogWorldStats& st = world.stats;
+    const std::uint64_t layer_bytes = std::uint64_t(
+        double(s.atlas_tiles) * std::pow(double(shd::FOG_TILE_TEXELS), 3) * layer_bytes_per_texel);
+    nlohmann::ordered_json j;
+    j["scene"] = scene.source;
+    j["grid"] = {{"cells", {s.cells.x, s.cells.y, s.cells.z}},
+                 {"cell_size_m", s.cell_size_m},
+                 {"origin_m", {s.origin_m.x, s.origin_m.y, s.origin_m.z}},
+                 {"voxel_size_m", voxel}};
+    j["instances"] = st.instances;
+    j["models"] = st.models;
+    j["cells"] = {{"total", world.cells.size()},
+                  {"own", by_state[int(WorldCellState::own)]},
+                  {"shared", by_state[int(WorldCellState::shared)]},
+                  {"empty", by_state[int(WorldCellState::empty)]},
+                  {"dropped", by_state[int(WorldCellState::dropped)]}};
+    j["tiles"] = {{"atlas_slots", s.atlas_tiles},
+                  {"allocated", st.allocated_tiles},
+                  {"own", st.own_tiles},
+                  {"uniform_shared", st.uniform_tiles},
+                  {"uniform_cells", st.uniform_cells},
+                  {"uniform_reuse", st.uniform_reuse}};
+    j["memory"] = {{"layers_bytes", layer_bytes},
+                   {"layers_bytes_per_voxel", layer_bytes_per_texel},
+                   {"indirection_bytes", st.indirection_bytes},
+                   {"cpu_bytes", st.cpu_bytes}};
+    j["model_cache"] = {{"hits", st.cache_hits},
+                        {"misses", st.cache_misses},
+                        {"loads", st.cache_loads},
+                        {"evictions", st.cache_evictions},
+                        {"load_failures", st.cache_load_failures},
+                        {"resident_tiles", st.cache_resident_tiles},
+                        {"resident_bytes", st.cache_resident_bytes}};
+    j["build"] = {{"frames", world.frames}, {"tile_writes", world.tile_writes}};
+    j["warnings"] = world.warnings;
+    const std::string summary_path = (dir / "summary.json").string();
+    io::write_text_file(summary_path, j.dump(2) + "\n");
+    report.files.push_back(summary_path);
+
+    report.summary = fmt::format(
+        "world volume: {} x {} x {} cells of {} m ({} instances of {} models)\n"
+        "cells: {} own tile, {} shared uniform, {} empty, {} dropped (atlas full)\n"
+        "tiles: {} of {} slots ({} own, {} shared uniform read by {} cells: {} reused)\n"
+        "memory: layers {:.1f} MiB ({} B/voxel), indirection {} B, CPU {:.1f} KiB\n"
+        "model cache: {} hits, {} misses, {} loads, {} evictions, {} failures\n"
+        "built in {} frame updates, {} tiles written\n",
+        s.cells.x, s.cells.y, s.cells.z, s.cell_size_m, st.instances, st.models,
+        by_state[int(WorldCellState::own)], by_state[int(WorldCellState::shared)],
+        by_state[int(WorldCellState::empty)], by_state[int(WorldCellState::dropped)],
+        st.allocated_tiles, s.atlas_tiles, st.own_tiles, st.uniform_tiles, st.uniform_cells,
+        st.uniform_reuse, double(layer_bytes) / (1 << 20), layer_bytes_per_texel,
+        st.indirection_bytes, double(st.cpu_bytes) / 1024.0, st.cache_hits, st.cache_misses,
+        st.cache_loads, st.cache_evictions, st.cache_load_failures, world.frames,
+        world.tile_writes);
+    for (const std::string& w : world.warnings) report.summary += "warning: " + w + "\n";
+    return report;
+}
+
+}  // namespace brume
