@@ -255,17 +255,22 @@ bool WorldGrid::take_far_slot(std::uint32_t c, float distance, glm::vec3 camera,
         victim.dropped = true;
         set_texel(f, indirection_empty);
         mark_dirty(f);
-        if (!warned_full_ && warn_) {
-            warned_full_ = true;
-            warn_(fmt::format(
-                "world volume: the tile atlas ({} tiles, WorldVolumeSettings::atlas_tiles) is "
-                "full: the cells farthest from the camera are dropped (read as empty) for nearer "
-                "ones and come back when room frees up (said once)",
-                settings_.atlas_tiles));
-        }
+        warn_full();
         return true;
     }
+    // No farther cell to take from: this one waits, read as empty, which is a full atlas too.
+    warn_full();
     return false;
+}
+
+void WorldGrid::warn_full() {
+    if (warned_full_ || !warn_) return;
+    warned_full_ = true;
+    warn_(fmt::format(
+        "world volume: the tile atlas ({} tiles, WorldVolumeSettings::atlas_tiles) is "
+        "full: the cells farthest from the camera are dropped (read as empty) for nearer "
+        "ones and come back when room frees up (said once)",
+        settings_.atlas_tiles));
 }
 
 bool WorldGrid::slot_to_write(std::uint32_t c, float distance, glm::vec3 camera,

@@ -146,6 +146,7 @@ private:
     bool slot_to_write(std::uint32_t cell, float distance, glm::vec3 camera, std::uint16_t& slot);
     bool take_far_slot(std::uint32_t cell, float distance, glm::vec3 camera, std::uint16_t& slot);
     float distance_to(std::uint32_t cell, glm::vec3 camera) const;
+    void warn_full();  // the full atlas, said once
 
     WorldVolumeSettings settings_;
     WarningSink warn_;
