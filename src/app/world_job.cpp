@@ -141,7 +141,7 @@ WorldDumpReport run_world_dump(const WorldDumpOptions& options,
     write("cells_map.png", map);
 
     // The slices: horizontal through the lowest, middle and highest cell layers that hold
-    // fog, and one vertical (x, y) through the middle of the fog's z extent; one pixel a voxel.
+    // fog, and one vertical (x, y); one pixel a voxel.
     glm::uvec3 lo(~0u), hi(0u);
     for (std::uint32_t i = 0; i < world.cells.size(); ++i) {
         if (world.cells[i] == WorldCellState::empty) continue;
@@ -169,7 +169,14 @@ WorldDumpReport run_world_dump(const WorldDumpOptions& options,
                                  s.origin_m.z + (float(j) + 0.5f) * voxel);
             }));
     }
-    const float z = s.origin_m.z + 0.5f * float(lo.z + hi.z + 1) * s.cell_size_m;
+    // Through the centres of the z layer of cells holding the most fog cells (a cell face
+    // would read every empty cell's distance as 0).
+    std::vector<std::uint32_t> per_z(s.cells.z, 0u);
+    for (std::uint32_t i = 0; i < world.cells.size(); ++i)
+        per_z[i / (s.cells.x * s.cells.y)] += world.cells[i] != WorldCellState::empty;
+    const auto busiest =
+        std::uint32_t(std::max_element(per_z.begin(), per_z.end()) - per_z.begin());
+    const float z = s.origin_m.z + (float(busiest) + 0.5f) * s.cell_size_m;
     write_slice(fmt::format("slice_z{:.0f}m", z),
                 slice(*world.field, {voxels.x, voxels.y}, [&](std::uint32_t i, std::uint32_t j) {
                     // Image rows from the top of the grid down.
