@@ -288,16 +288,6 @@ int main(int argc, char** argv) {
         ->required();
     add_device_options(atmosphere);
 
-    auto* world_cmd = app.add_subcommand(
-        "world",
-        "build a scene's world volume (its fog instances) on the CPU and write a map of its cells, "
-        "slices of its layers and a summary");
-    brume::WorldDumpOptions world_options;
-    world_cmd->add_option("scene", world_options.scene, "scene file with media.fog_instances")
-        ->required();
-    world_cmd->add_option("--dump", world_options.out_dir, "folder for the PNGs and summary.json")
-        ->required();
-
     auto* compare = app.add_subcommand(
         "compare", "compare two EXR images (B is the reference): PSNR, relative error, heatmap");
     std::string path_a, path_b, compare_out, noise_path;
@@ -352,6 +342,16 @@ int main(int argc, char** argv) {
         ->required();
     noise_cmd->add_option("--slices", noise_options.slices_dir,
                           "folder for PNG z-slices of each channel");
+
+    auto* world_cmd = app.add_subcommand(
+        "world",
+        "build a scene's world volume (its fog instances) on the CPU and write a map of its cells, "
+        "slices of its layers and a summary");
+    brume::WorldDumpOptions world_options;
+    world_cmd->add_option("scene", world_options.scene, "scene file with media.fog_instances")
+        ->required();
+    world_cmd->add_option("--dump", world_options.out_dir, "folder for the PNGs and summary.json")
+        ->required();
 
     // A mistyped command: name the ones there are (every registered one, so a command added
     // above is offered too).
