@@ -53,8 +53,8 @@ enum class ShadowDepth : std::uint32_t {
 // the sky and the engine's own surface lighting read (record_volumetric_shadow).
 struct ShadowVolumeDesc {
     float range_m = 256.0f;        // half the side of the box (m): finite, > 0, <= 100 km
-    std::uint32_t resolution = 0;  // voxels along each axis, 8 to 512; 0: by quality
-                                   // (64, 96, 128, 160 for low .. ultra)
+    std::uint32_t resolution = 0;  // voxels along each axis, 8 to 512; 0: 128 (the presets
+                                   // change the sweep's samples, not the total light)
 };
 
 struct VolumetricsDesc {

@@ -64,7 +64,9 @@ void main() {
         if (!(m.extinction > 0.0f)) continue;
         vec3 other = froxel_other_in_scatter(p, a, b, 0.0f, dir, m);
         vec4 media = vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE;
-        vec4 radiance = vec4(other / m.extinction * froxel.exposure.x, sky_cascade_visibility(p));
+        float visibility = sky_cascade_visibility(p);
+        if (visibility > 0.0f) visibility *= shadow_volume_transmittance(shadow_volume, p);
+        vec4 radiance = vec4(other / m.extinction * froxel.exposure.x, visibility);
         vec4 in_scatter;
         vec4 extinction;
         froxel_in_scatter_at(p, dir, media, radiance, m.phase, in_scatter, extinction);

@@ -37,7 +37,9 @@ struct FroxelConstants {
     vec4 exposure;               // x pre-exposure; y previous frame's (history rescale);
                                  // z sky ambient on/off with an atmosphere (1/0);
                                  // w what changed since the last frame: 1 point lights,
-                                 // 2 fog volumes (bits; their histories are dropped)
+                                 // 2 fog volumes, 4 the shadows otherwise (the key light
+                                 // turned, the world volume was written); bits: their
+                                 // histories are dropped
     vec4 sky_luminance;          // rgb constant ambient of the upper hemisphere (cd/m^2)
     vec4 ground_luminance;       // rgb constant ambient of the lower hemisphere (cd/m^2)
     vec4 height_fog;             // x extinction at base (1/m), y falloff (1/m), z base height (m),

@@ -1,6 +1,8 @@
 // The populate pass's work for one froxel, shared with its CPU reference. A function body
-// header, included after froxel_media_body.h and sky_pass_body.h (for the cascades' light
-// visibility of a point in the air, read through `SkyConstants sky`).
+// header, included after froxel_media_body.h, sky_pass_body.h (for the cascades' light
+// visibility of a point in the air, read through `SkyConstants sky`) and
+// shadow_volume_sample_body.h (the media's shadow on that light: the includer has
+// `ShadowVolumeConstants shadow_volume`).
 
 // Froxel f (integer coordinate): media = (sigma_s, sigma_t) x BR_FROXEL_MEDIA_SCALE;
 // radiance = (in-scatter of the ambient, point lights and emission over sigma_t, pre-exposed;
@@ -24,14 +26,21 @@ void froxel_populate(ivec3 f, BR_OUT(vec4) media, BR_OUT(vec4) radiance, BR_OUT(
     vec3 S = froxel_other_in_scatter(p, seg_a, seg_b, half_width, view_dir, m);
     vec3 over_t = m.extinction > 0.0f ? S / m.extinction : vec3(0.0f);
     media = froxel_sanitize(vec4(m.scattering, m.extinction) * BR_FROXEL_MEDIA_SCALE);
-    radiance = froxel_sanitize(vec4(over_t * froxel.exposure.x, sky_cascade_visibility(p)));
+    // The visibility slot: the cascades' light past the scene and through every medium (the
+    // volumetric shadow volume, the height fog's closed form in it), at the jittered point,
+    // so that the history averages it over the froxel where its media are.
+    float visibility = sky_cascade_visibility(p);
+    if (visibility > 0.0f) visibility *= shadow_volume_transmittance(shadow_volume, p);
+    radiance = froxel_sanitize(vec4(over_t * froxel.exposure.x, visibility));
     phase = m.phase;
 }
 
 // Blends the reprojected history (h_*) into this frame's values with the history weight
 // froxel.jitter.w. The radiance's history is dropped on frames where a point light moved,
 // switched or dimmed (froxel.exposure.w bit 0: no trail), the media's (and with them the
-// phase's) where the fog volumes changed (bit 1); a non-finite history is never used.
+// phase's) where the fog volumes changed (bit 1), the visibility's with the media or where
+// the shadows changed otherwise (bit 2: the cascades' light turned, the world volume was
+// written); a non-finite history is never used.
 void froxel_blend_history(vec4 h_media, vec4 h_radiance, vec3 h_phase, BR_INOUT(vec4) media,
                           BR_INOUT(vec4) radiance, BR_INOUT(vec3) phase) {
     float w = froxel.jitter.w;
@@ -65,7 +74,12 @@ void froxel_blend_history(vec4 h_media, vec4 h_radiance, vec3 h_phase, BR_INOUT(
         if (sh + sc > 0.0f) phase = (h_phase * sh + phase * sc) / (sh + sc);
         media = mix(media, h_media, w);
     }
-    float visibility = mix(radiance.w, h_radiance.w, w);
+    // The visibility is blended as the light is, weighted by extinction: what the froxel's
+    // media see of the light (the jitter's points in empty space light nothing).
+    float visibility = radiance.w;
+    if (keep_media && (changed & 4u) == 0u)
+        visibility = wh + wc > 0.0f ? (h_radiance.w * wh + radiance.w * wc) / (wh + wc)
+                                    : mix(radiance.w, h_radiance.w, w);
     radiance = vec4(light, visibility);
     media = froxel_sanitize(media);
     radiance = froxel_sanitize(radiance);

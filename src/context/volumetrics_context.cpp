@@ -314,6 +314,17 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
     s.sky = atmosphere::SkyPass::constants(
         camera, desc.width, desc.height, frame.cascades, frame.sun, frame.moon, steps,
         froxel_air ? s.froxels->settings().far_m : 0.0f, frame.exposure);
+    // The world volume: this frame's tile writes nearest the camera, their model tiles and
+    // the indirection (its CPU side decides, the pass composites and compresses on the GPU).
+    if (s.world) {
+        const world::WorldFrameUpdate& update = s.world->update(camera.position);
+        s.world_pass->record(rec, update);
+        s.world_inputs.constants = s.world_atlas->constants();
+        s.world_inputs.indirection = &s.world_atlas->indirection();
+        s.world_inputs.density = &s.world_atlas->density_layer();
+        s.world_inputs.changed = !update.writes.empty() || update.indirection_changed;
+    }
+
     froxel::FroxelFrame& f = s.froxel_frame;
     f = {};
     if (shape.froxels) {
@@ -332,18 +343,8 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         // Read when the passes execute: by then the sweep below has written this frame's.
         f.shadow_constants = &s.shadow_volume->constants_buffer();
         f.shadow_optical_depth = &s.shadow_volume->optical_depth();
+        f.shadows_changed = s.world && s.world_inputs.changed;
         s.froxels->prepare(rec, f);
-    }
-
-    // The world volume: this frame's tile writes nearest the camera, their model tiles and
-    // the indirection (its CPU side decides, the pass composites and compresses on the GPU).
-    if (s.world) {
-        const world::WorldFrameUpdate& update = s.world->update(camera.position);
-        s.world_pass->record(rec, update);
-        s.world_inputs.constants = s.world_atlas->constants();
-        s.world_inputs.indirection = &s.world_atlas->indirection();
-        s.world_inputs.density = &s.world_atlas->density_layer();
-        s.world_inputs.changed = !update.writes.empty() || update.indirection_changed;
     }
 
     // The volumetric shadow volume: the cascades' light through this frame's fog volumes

@@ -29,10 +29,10 @@ struct FroxelPassResources {
 };
 
 void record_froxel_depth_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth);
-void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades);
+void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades,
+                          gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth);
 void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
-                            atmosphere::AtmosphereLuts* atmosphere, gpu::Buffer& shadow_volume,
-                            gpu::Image& shadow_optical_depth);
+                            atmosphere::AtmosphereLuts* atmosphere);
 void record_integrate_pass(gpu::Recorder& rec, FroxelPassResources& r);
 void record_apply_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth,
                        gpu::Image& cascades, gpu::Image& fog_in_scatter,

@@ -348,6 +348,11 @@ void FroxelVolume::prepare(gpu::Recorder& rec, const FroxelFrame& frame) {
         if (density_motion_[i].second != glm::vec3(0.0f) && volumes[i].texture.x != 0u)
             changed_ |= k_volumes_changed;
     }
+    // The shadows the visibility holds changed: the light the cascades follow turned, or the
+    // context says the media outside the fog volumes (the world volume) changed.
+    const glm::vec3 key_light(frame.sky->cascade_light);
+    if (key_light != last_key_light_ || frame.shadows_changed) changed_ |= k_shadows_changed;
+    last_key_light_ = key_light;
     constants_.exposure.w = float(changed_);
     bin_fog_volumes(volumes, constants_, frame.camera.view_proj, bins_);
     const FogVolumeBins& bins = bins_;
@@ -475,7 +480,8 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         },
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
-            record_populate_pass(rec, r, g.image(inputs_.cascades));
+            record_populate_pass(rec, r, g.image(inputs_.cascades), *frame_->shadow_constants,
+                                 *frame_->shadow_optical_depth);
         });
     graph.add_pass(
         "froxel in-scatter",
@@ -488,8 +494,7 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         },
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
-            record_in_scatter_pass(rec, r, frame_->atmosphere, *frame_->shadow_constants,
-                                   *frame_->shadow_optical_depth);
+            record_in_scatter_pass(rec, r, frame_->atmosphere);
         });
     graph.add_pass(
         "froxel integrate",

@@ -97,11 +97,14 @@ struct FroxelFrame {
     glm::vec3 sky_luminance{0.0f}, ground_luminance{0.0f};  // the ambient without an atmosphere
     const shd::SkyConstants* sky = nullptr;            // directional lights, cascades (sky_pass.h)
     atmosphere::AtmosphereLuts* atmosphere = nullptr;  // aerial perspective when set
-    // The volumetric shadow volume the in-scatter reads (shared/shadow_volume.h's constants
+    // The volumetric shadow volume the populate reads (shared/shadow_volume.h's constants
     // and its R16F optical depth), read when the passes execute: the cascades' light
     // through the media.
     gpu::Buffer* shadow_constants = nullptr;
     gpu::Image* shadow_optical_depth = nullptr;
+    // The shadows changed outside the fog volumes (the world volume was written): the
+    // visibility's history is dropped (the light's direction is checked here).
+    bool shadows_changed = false;
 };
 
 // The frame graph's images the volume's passes read and write beside its own.
@@ -197,7 +200,9 @@ private:
     core::GraphImage column_depth_, froxel_depth_, media_, radiance_, phase_, scatter_, extinction_;
     const FroxelFrame* frame_ = nullptr;  // the frame being recorded (prepare to execute)
     // What changed since the last recorded frame (FroxelConstants::exposure.w).
-    static constexpr std::uint32_t k_lights_changed = 1, k_volumes_changed = 2;
+    static constexpr std::uint32_t k_lights_changed = 1, k_volumes_changed = 2,
+                                   k_shadows_changed = 4;
+    glm::vec3 last_key_light_{0.0f};
     std::uint32_t changed_ = 0;
 };
 

@@ -2,9 +2,11 @@
 
 namespace brume::froxel {
 
-// Media, other lights' in-scatter and the cascades' light visibility at a jittered point of
+// Media, other lights' in-scatter and the cascades' light visibility (through the volumetric
+// shadow volume) at a jittered point of
 // each froxel, blended with the reprojected history (froxel/populate.comp).
-void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades) {
+void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades,
+                          gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth) {
     gpu::ScopedPass pass(rec, "froxel populate");
     auto& p = rec.context().pipeline("froxel/populate");
     rec.dispatch(p,
@@ -21,7 +23,9 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
                   {"out_phase", &r.phase},
                   {"bins", &r.bins},
                   {"bin_entries", &r.bin_entries},
-                  {"density", &r.density}},
+                  {"density", &r.density},
+                  {"shadow_volume", &shadow_volume},
+                  {"shadow_optical_depth", &shadow_optical_depth}},
                  nullptr, 0, p.groups_for(r.grid));
 }
 

@@ -47,19 +47,23 @@ gpu::Image make_volume_image(gpu::Context& ctx, const char* name, std::uint32_t 
 
 ShadowVolumeSettings shadow_volume_settings(Quality quality, float range_m,
                                             std::uint32_t resolution) {
+    // The resolution is the same at every preset: a fog volume a couple of voxels across
+    // shadows itself by a share of its light that depends on how its faces fall between the
+    // voxel centres (a 6 x 4 x 6 m box scattered 1.007 / 0.995 / 0.951 of a per-pixel march's
+    // light at 128 voxels over 512 m with 64 / 128 / 160), and the presets must not change
+    // the total light. They change the samples per step instead, which the temporal mean
+    // makes converge to the same integral.
     ShadowVolumeSettings s;
+    s.resolution = 128;
     switch (quality) {
         case Quality::low:
-            s.resolution = 64;
+            s.samples = 1;
             break;
         case Quality::medium:
-            s.resolution = 96;
-            break;
         case Quality::high:
-            s.resolution = 128;
+            s.samples = 2;
             break;
         case Quality::ultra:
-            s.resolution = 160;
             s.samples = 4;
             break;
     }

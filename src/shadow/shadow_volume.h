@@ -35,8 +35,9 @@ struct ShadowVolumeSettings {
     // that reaches this floor, which then holds (an exponential mean of ~1 / floor frames).
     float history_floor = 0.125f;
 };
-// By quality: 64, 96, 128, 160 voxels (8, 5.3, 4, 3.2 m over the default 512 m box) with 2,
-// 2, 2, 4 samples per step; range_m and resolution (when not 0) replace the preset's.
+// By quality: 128 voxels over the 512 m box (4 m) at every preset, with 1, 2, 2, 4 samples
+// per step (why not the resolution: shadow_volume.cpp); range_m and resolution (when not 0)
+// replace the preset's.
 ShadowVolumeSettings shadow_volume_settings(Quality quality, float range_m,
                                             std::uint32_t resolution);
 // Throws brume::Error naming `where`.field for a range that is not finite and in (0, 1e5]

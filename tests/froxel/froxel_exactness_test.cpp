@@ -419,7 +419,7 @@ TEST_F(FroxelExactness, ASunlitBoxScattersTheSameLightAtEveryPreset) {
         s.quality = q;
         HostScene host(ctx(), s, s.output.width, s.output.height);
         if (brute_force_steps) host.set_fog_brute_force(brute_force_steps);
-        for (std::uint32_t f = 0; f < (brute_force_steps ? 1u : 24u); ++f)
+        for (std::uint32_t f = 0; f < 24u; ++f)
             test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, f, nullptr); });
         const io::ImageRGBA32F image = test::read_radiance(host);
         double sum = 0.0;
