@@ -381,14 +381,15 @@ TEST_F(FroxelExactness, TheTailQuadratureIsExact) {
 
 // A sunlit box of fog in front of a black wall, lit by the sun and the ambient: the light it
 // adds at each preset against the same media ray marched per pixel in 512 steps (the
-// brute-force march: the same light model, no grid), after 24 frames of a static camera.
-// The presets change only the grid (16 to 6 pixel tiles, 48 to 96 slices), which must not
-// change the light: what remains is the mean extinction of the froxels the box's sides cut
-// (exp of a mean over the column against the mean of exps: Jensen, +1% at low, the tiles
-// largest there) and the jitter's finite history. Measured 1.009 / 1.002 / 0.997 / 0.997 of
-// the march (before the phase followed the history and the media were averaged over the
-// froxels' depth: 1.30 / 1.15 / 1.09 / 1.10); within 3% of the march each, and the presets
-// within the 5% of each other.
+// brute-force march: the same light model, no grid, the same converged shadow volume), after
+// 24 frames of a static camera. The presets change only the grid (16 to 6 pixel tiles, 48 to
+// 96 slices) and the shadow sweep's samples, which must not change the light: what remains
+// is the mean extinction of the froxels the box's sides cut (exp of a mean over the column
+// against the mean of exps: Jensen, largest at low, the tiles largest there) and the
+// jitter's finite history. Measured 1.006 / 1.000 / 0.994 / 0.995 of the march (before the
+// phase followed the history and the media were averaged over the froxels' depth: 1.30 /
+// 1.15 / 1.09 / 1.10, without the box's own shadow); within 3% of the march each, and the
+// presets within the 5% of each other.
 TEST_F(FroxelExactness, ASunlitBoxScattersTheSameLightAtEveryPreset) {
     Scene s;
     s.source = "<sunlit box>";

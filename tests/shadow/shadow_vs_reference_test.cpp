@@ -190,16 +190,16 @@ TEST_P(ShadowVsReference, MatchesTheSingleScatteringReference) {
 // at the edges of each shadow (a shadow edge spreads over one voxel, 4 m), the host's PCF
 // cascades against exact shadow rays on the walls, and the reference's noise (32 spp).
 // Without the shadow volume every case adds 5-72% too much light.
-//   sunlit fog box (20 x 16 x 24 m, sigma_t 0.1: optical depth 2 across): PSNR 37.4 dB
-//     [34], mean 2.8% [4%], p99 0.18 [0.27], light 1.011 [0.97-1.05] (without: 1.110).
+//   sunlit fog box (24 x 16 x 20 m, sigma_t 0.1: optical depth 2 across): PSNR 39.3 dB
+//     [34], mean 2.2% [4%], p99 0.16 [0.27], light 1.000 [0.97-1.05] (without: 1.084).
 //   thin slab (6 m thick, 80 x 60 m) under a sun 8 degrees up: the slab's thickness is 1.5
 //     voxels, so the light's path through it is resolved by two voxel centres across:
-//     PSNR 31.6 dB [29], mean 5.0% [7%], p99 0.27 [0.4], light 0.969 [0.93-1.04]
-//     (without: 1.256).
-//   a fog box's shadow on lit ground: PSNR 38.1 dB [35], mean 1.7% [2.5%], p99 0.24 [0.35],
-//     light 0.997 [0.96-1.04] (without: 1.052).
-//   the camera inside a thin fog box shadowed by a dense one above: PSNR 33.5 dB [31],
-//     mean 5.1% [7%], p99 0.18 [0.27], light 0.956 [0.92-1.03] (without: 1.723).
+//     PSNR 33.3 dB [29], mean 4.4% [7%], p99 0.23 [0.4], light 0.992 [0.93-1.04]
+//     (without: 1.254).
+//   a fog box's shadow on lit ground: PSNR 37.2 dB [35], mean 2.0% [2.5%], p99 0.25 [0.35],
+//     light 1.000 [0.96-1.04] (without: 1.051).
+//   the camera inside a thin fog box shadowed by a dense one above: PSNR 33.3 dB [31],
+//     mean 5.0% [7%], p99 0.19 [0.27], light 0.954 [0.92-1.03] (without: 1.719).
 INSTANTIATE_TEST_SUITE_P(
     Shadows, ShadowVsReference,
     ::testing::Values(
