@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "brume/host_scene.h"
+#include "context/volumetrics_state.h"
 #include "demo/host_reference.h"
 #include "io/gpu_readback.h"
 #include "reference/media.h"
@@ -53,12 +54,13 @@ Scene ground_shadow_scene() {
 
 class ShadowHostTest : public test::GpuTest {};
 
-// After 8 frames the sweep's box faces are integrated to sigma_t x step / 16 each (see
-// shadow_volume_test.cpp): 2 x 0.03 x 8 m / 16 = 0.03 in tau at quality low (64 voxels over
-// 512 m). Away from the shadow's edges (where the trilinear fetch blends lit and shadowed
-// voxels: pixels whose exact tau changes by more than 0.01 within a voxel across the light,
-// diagonals included, are left out) the AOV must match exp(-exact tau) within that, plus its half
-// float (2^-11). And the shadow must be there: the darkest ground lies under the box.
+// After 8 frames the sweep's box faces are integrated to sigma_t x step / (8 x samples) each
+// (see shadow_volume_test.cpp): at quality low, 1 sample per 4 m step (128 voxels over
+// 512 m), 2 x 0.03 x 4 m / 8 = 0.03 in tau. Away from the shadow's edges (where the trilinear fetch
+// blends lit and shadowed voxels: pixels whose exact tau changes by more than 0.01 within a voxel
+// across the light, diagonals included, are left out) the AOV must match exp(-exact tau) within
+// that, plus its half float (2^-11). And the shadow must be there: the darkest ground lies under
+// the box.
 TEST_F(ShadowHostTest, FogVolumeShadowsTheGround) {
     const Scene scene = ground_shadow_scene();
     const reference::MediaSet media = reference::MediaSet::from_scene(scene);
@@ -73,11 +75,14 @@ TEST_F(ShadowHostTest, FogVolumeShadowsTheGround) {
     // Across the light: two unit vectors perpendicular to it.
     const glm::dvec3 a = glm::normalize(glm::cross(l, glm::dvec3(0.0, 1.0, 0.0)));
     const glm::dvec3 b = glm::cross(l, a);
-    const double voxel = 512.0 / 64.0;
+    const shd::ShadowVolumeConstants& sv =
+        host.state().volumetrics->state().shadow_volume->constants();
+    const double voxel = sv.axis_u.w;
+    const double strata = 8.0 * double(sv.size.w);
     auto tau_at = [&](const glm::dvec3& p) {
         return media.optical_depth({p, l}, 0.0, std::numeric_limits<double>::infinity(), 1);
     };
-    const double bound = 2.0 * 0.03 * voxel / 16.0;
+    const double bound = 2.0 * 0.03 * voxel / strata;
     double worst = 0.0, darkest_tau = 0.0;
     std::size_t compared = 0, shadowed = 0;
     for (std::uint32_t y = 0; y < 64; ++y)

@@ -177,6 +177,7 @@ struct Sweeper {
 shadow::ShadowVolumeSettings small_settings(std::uint32_t resolution = 48) {
     shadow::ShadowVolumeSettings s =
         shadow::shadow_volume_settings(Quality::low, 128.0f, resolution);
+    s.samples = 2;  // the bounds below count 2 strata per step and frame
     return s;
 }
 

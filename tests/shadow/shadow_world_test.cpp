@@ -55,8 +55,10 @@ TEST_F(ShadowWorld, SweptVoxelFogMatchesTheFieldsOpticalDepth) {
                                         rig.read_layers());
 
     core::FrameRing ring(ctx(), 2);
-    shadow::ShadowVolume volume(ctx(), ring,
-                                shadow::shadow_volume_settings(Quality::low, 128.0f, 48));
+    shadow::ShadowVolumeSettings settings_48 =
+        shadow::shadow_volume_settings(Quality::low, 128.0f, 48);
+    settings_48.samples = 2;  // 16 strata per step after 8 frames, as the bound counts
+    shadow::ShadowVolume volume(ctx(), ring, settings_48);
     shadow::ShadowWorldInputs world;
     world.constants = rig.atlas.constants();
     world.indirection = &rig.atlas.indirection();
