@@ -128,7 +128,8 @@ void bin_sweep_volumes(std::span<const shd::GpuFogVolume> volumes,
     const float voxel = k.axis_u.w;
     const glm::vec3 o(k.origin), u(k.axis_u), v(k.axis_v), w(k.axis_w);
     // Each volume's rectangle of columns; x1 < x0 when it is out of reach.
-    std::vector<glm::ivec4> rects(volumes.size(), glm::ivec4(0, 0, -1, -1));
+    std::vector<glm::ivec4>& rects = b.rects;
+    rects.assign(volumes.size(), glm::ivec4(0, 0, -1, -1));
     for (std::size_t i = 0; i < volumes.size(); ++i) {
         const shd::GpuFogVolume& fv = volumes[i];
         const glm::vec3 c = glm::vec3(fv.center_shape) - o;

@@ -75,6 +75,9 @@ struct SweepBins {
     std::uint32_t bin_size = 8, bins_x = 0, bins_y = 0;
     std::vector<glm::uvec2> bins;  // offset, count into entries
     std::vector<std::uint32_t> entries;
+    // Each volume's rectangle of columns: working space, kept so that a frame reuses the last
+    // one's allocation.
+    std::vector<glm::ivec4> rects;
 };
 void bin_sweep_volumes(std::span<const shd::GpuFogVolume> volumes,
                        const shd::ShadowVolumeConstants& k, SweepBins& out);
