@@ -15,6 +15,7 @@
 #include "froxel/froxel_volume.h"
 #include "gpu/context_state.h"
 #include "io/gpu_readback.h"
+#include "shadow/shadow_readback.h"
 #include "reference/media.h"
 #include "shadow/shadow_volume.h"
 #include "support/gpu_fixture.h"
@@ -111,16 +112,6 @@ std::vector<shd::GpuFogVolume> gpu_volumes(const Scene& s, std::vector<std::uint
     return out;
 }
 
-std::vector<float> read_depths(gpu::Context& ctx, gpu::Image& image) {
-    const std::size_t n =
-        std::size_t(image.desc().width) * image.desc().height * image.desc().depth;
-    const std::vector<float> rgba =
-        io::decode_texels(image.desc().format, gpu::readback_image(ctx, image), n);
-    std::vector<float> r(n);
-    for (std::size_t i = 0; i < n; ++i) r[i] = rgba[i * 4];
-    return r;
-}
-
 // A shadow volume fed the scene's volumes, as the context feeds it.
 struct Sweeper {
     gpu::Context& ctx;
@@ -199,7 +190,7 @@ TEST_F(ShadowVolumeTest, SweepMatchesItsSharedCodeOnTheCpu) {
     const Scene scene = shadow_scene();
     Sweeper s(ctx(), scene, small_settings());
     s.sweep({0.0f, 10.0f, 0.0f}, k_sun);
-    const std::vector<float> first = read_depths(ctx(), s.volume.optical_depth());
+    const std::vector<float> first = test::read_optical_depths(ctx(), s.volume.optical_depth());
     shd::ShadowCpu cpu = s.cpu_for_frame();
     ASSERT_FLOAT_EQ(cpu.sv.sweep.y, 1.0f);
     ASSERT_GT(cpu.bins.entries.size(), 0u);
@@ -220,7 +211,7 @@ TEST_F(ShadowVolumeTest, SweepMatchesItsSharedCodeOnTheCpu) {
     EXPECT_LT(compare(first, cpu.out), 1.0f);
 
     s.sweep({9.3f, 7.1f, -4.6f}, k_sun);
-    const std::vector<float> second = read_depths(ctx(), s.volume.optical_depth());
+    const std::vector<float> second = test::read_optical_depths(ctx(), s.volume.optical_depth());
     shd::ShadowCpu cpu2 = s.cpu_for_frame();
     EXPECT_GT(cpu2.sv.sweep.z, 0.5f);
     EXPECT_FLOAT_EQ(cpu2.sv.sweep.y, 0.5f);  // the running mean's second frame
@@ -250,7 +241,8 @@ TEST_F(ShadowVolumeTest, ConvergedTransmittanceMatchesExactOpticalDepth) {
         Sweeper s(ctx(), scene, small_settings());
         for (int i = 0; i < 8; ++i) s.sweep({0.0f, 10.0f, 0.0f}, light);
         ASSERT_EQ(s.volume.accumulated_frames(), 8u);
-        const std::vector<float> texels = read_depths(ctx(), s.volume.optical_depth());
+        const std::vector<float> texels =
+            test::read_optical_depths(ctx(), s.volume.optical_depth());
         shd::ShadowCpu cpu = s.cpu_for_frame();
         cpu.texels = &texels;
         const float step = cpu.sv.axis_w.w;
@@ -308,7 +300,8 @@ TEST_F(ShadowVolumeTest, MovingCameraLeavesNoSwimming) {
         points.push_back(glm::vec3(-60.0f + float(i % 20) * 6.1f, 2.0f + float(i / 20) * 2.3f,
                                    -50.0f + float(i % 13) * 7.3f));
     auto sample = [&]() {
-        const std::vector<float> texels = read_depths(ctx(), s.volume.optical_depth());
+        const std::vector<float> texels =
+            test::read_optical_depths(ctx(), s.volume.optical_depth());
         shd::ShadowCpu cpu = s.cpu_for_frame();
         cpu.texels = &texels;
         std::vector<float> t;
@@ -343,8 +336,8 @@ TEST_F(ShadowVolumeTest, LightAndMediaChangesRestartTheMean) {
     EXPECT_EQ(s.volume.accumulated_frames(), 1u);
     Sweeper fresh(ctx(), scene, small_settings());
     fresh.sweep({0.0f, 10.0f, 0.0f}, turned);
-    EXPECT_EQ(read_depths(ctx(), s.volume.optical_depth()),
-              read_depths(ctx(), fresh.volume.optical_depth()));
+    EXPECT_EQ(test::read_optical_depths(ctx(), s.volume.optical_depth()),
+              test::read_optical_depths(ctx(), fresh.volume.optical_depth()));
 
     scene.media.volumes[0].center.x += 3.0f;
     s.set_scene(scene);
@@ -353,8 +346,8 @@ TEST_F(ShadowVolumeTest, LightAndMediaChangesRestartTheMean) {
     EXPECT_EQ(s.volume.accumulated_frames(), 1u);
     Sweeper fresh2(ctx(), scene, small_settings());
     fresh2.sweep({0.0f, 10.0f, 0.0f}, turned);
-    EXPECT_EQ(read_depths(ctx(), s.volume.optical_depth()),
-              read_depths(ctx(), fresh2.volume.optical_depth()));
+    EXPECT_EQ(test::read_optical_depths(ctx(), s.volume.optical_depth()),
+              test::read_optical_depths(ctx(), fresh2.volume.optical_depth()));
     // A camera cut drops the history too.
     s.sweep({0.0f, 10.0f, 0.0f}, turned, false);
     EXPECT_EQ(s.volume.accumulated_frames(), 1u);
@@ -380,7 +373,8 @@ TEST_F(ShadowVolumeTest, DegenerateLightsAreHandled) {
         }
         EXPECT_NEAR(glm::dot(glm::vec3(k.axis_u), glm::vec3(k.axis_w)), 0.0f, 1e-5f);
         EXPECT_NEAR(glm::dot(glm::vec3(k.axis_v), glm::vec3(k.axis_w)), 0.0f, 1e-5f);
-        for (float v : read_depths(ctx(), s.volume.optical_depth())) ASSERT_TRUE(std::isfinite(v));
+        for (float v : test::read_optical_depths(ctx(), s.volume.optical_depth()))
+            ASSERT_TRUE(std::isfinite(v));
     }
     // No fog volume in reach: nothing swept, and the closed form alone is read.
     Scene far = scene;

@@ -17,23 +17,11 @@
 #include "context/volumetrics_state.h"
 #include "demo/host_reference.h"
 #include "io/gpu_readback.h"
+#include "shadow/shadow_readback.h"
 #include "shadow/shadow_volume.h"
 #include "world/world_gpu_rig.h"
 
 namespace brume {
-namespace {
-
-std::vector<float> read_depths(gpu::Context& ctx, gpu::Image& image) {
-    const std::size_t n =
-        std::size_t(image.desc().width) * image.desc().height * image.desc().depth;
-    const std::vector<float> rgba =
-        io::decode_texels(image.desc().format, gpu::readback_image(ctx, image), n);
-    std::vector<float> r(n);
-    for (std::size_t i = 0; i < n; ++i) r[i] = rgba[i * 4];
-    return r;
-}
-
-}  // namespace
 
 class ShadowWorld : public test::GpuTest {};
 
@@ -79,7 +67,7 @@ TEST_F(ShadowWorld, SweptVoxelFogMatchesTheFieldsOpticalDepth) {
     };
     for (std::uint64_t i = 0; i < 8; ++i) sweep(i, false);
     ASSERT_EQ(volume.accumulated_frames(), 8u);
-    const std::vector<float> tau = read_depths(ctx(), volume.optical_depth());
+    const std::vector<float> tau = test::read_optical_depths(ctx(), volume.optical_depth());
     const shd::ShadowVolumeConstants& k = volume.constants();
     // d k / k per unit of the k code: the log scale spans ln(k_max / k_min).
     const double k_code_range = std::log(double(shd::WORLD_K_MAX) / double(shd::WORLD_K_MIN));
