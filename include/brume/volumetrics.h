@@ -14,12 +14,14 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
 
+#include "brume/barrier.h"
 #include "brume/fog_world.h"
 #include "brume/gpu.h"
 #include "brume/gpu_resources.h"
@@ -77,6 +79,8 @@ struct VolumetricsDesc {
     // The world volume's grid and budgets (brume/fog_world.h; the talk's by default), used
     // when the engine first asks for fog_world().
     WorldVolumeSettings world;
+    // The barrier distance field around the camera (brume/barrier.h), made with the fog world.
+    BarrierDesc barrier;
 };
 
 // The engine's camera. Vulkan clip space (x right, y down, depth in [0, 1]), a right-handed
@@ -159,6 +163,8 @@ struct VolumetricsFrame {
     ShadowCascades cascades;
     std::span<const PointLight> point_lights;  // at most SceneLimits::max_point_lights
     FrameMedia media;
+    // The engine's geometry around the camera, voxelised, for the barrier field (optional).
+    BarrierGeometry barrier_geometry;
 };
 
 // How the sky pass lights sky pixels: marched per pixel with the exact sun-view azimuth
@@ -239,6 +245,27 @@ public:
     // the primary light through the volumetric shadow volume.
     FogWorld& fog_world();
     bool has_fog_world() const;
+
+    // Gameplay's questions to the barrier field (brume/barrier.h): the distances to the
+    // dangerous and deadly fog at world points, answered by the next recorded frame's field
+    // and readable once that frame has completed (frames_in_flight frames later), never by a
+    // wait. Throws brume::Error naming the field for non-finite points, more than
+    // barrier_max_query_points in one frame, or when no barrier field runs (no fog world,
+    // or desc.barrier.enabled off).
+    BarrierTicket request_barrier_distances(std::span<const glm::vec3> points);
+    BarrierQueryStatus barrier_query_status(const BarrierTicket& ticket);
+    // One answer per point in request order once ready; nullopt before, and after it was
+    // taken or dropped.
+    std::optional<std::vector<BarrierDistance>> take_barrier_distances(const BarrierTicket& ticket);
+    // The field itself after a recorded frame that had it (for the engine's own effects and
+    // debug views): R16G16_SNORM N^3 over +-range_m, R dangerous, G deadly, negative inside;
+    // voxel v's centre lies at (origin_voxel + v + 0.5) x voxel_m. Null image: none yet.
+    struct BarrierFieldImage {
+        gpu::Image* field = nullptr;
+        glm::ivec3 origin_voxel{0};
+        float voxel_m = 1.0f, range_m = 0.0f;
+    };
+    BarrierFieldImage barrier_field();
 
     // The next frame uses no history, as after frame.camera_cut.
     void reset_history();

@@ -18,6 +18,7 @@
 #define BRUME_SHARED_BARRIER_H
 
 #include "shared/common.h"
+#include "shared/world_volume.h"
 
 BR_NAMESPACE_BEGIN
 
@@ -63,6 +64,20 @@ struct BarrierSeedParams {
                                   // counts as solid; z: voxel size (m); w: 0
 };
 BR_STATIC_ASSERT_SIZE(BarrierSeedParams, 96);
+
+// Push constants of the classify pass (std430, 96 bytes): the world volume's voxel fog as the
+// seed's classification, one texel per voxel of the box (texel v's centre is voxel v's).
+struct BarrierClassifyParams {
+    GpuWorldVolume world;  // the one sampling function's constants (shared/world_volume.h)
+    ivec4 box_origin;      // as BarrierSeedParams
+    vec4 voxel;            // x: voxel size (m); yzw: 0
+};
+BR_STATIC_ASSERT_SIZE(BarrierClassifyParams, 96);
+
+// The world position of voxel v's centre in the box whose voxel 0 is world voxel `origin`.
+BR_INLINE vec3 barrier_voxel_centre(ivec3 origin, uvec3 v, float voxel_m) {
+    return (vec3(origin + ivec3(v)) + 0.5f) * voxel_m;
+}
 
 // Push constants of the transform's passes (std430, 48 bytes).
 struct BarrierLevelParams {

@@ -62,9 +62,8 @@ float barrier_occupancy_at(vec3 world) {
 
 // The world position of voxel v's centre.
 vec3 barrier_voxel_world(uvec3 v) {
-    return (vec3(ivec3(seed.box_origin.x, seed.box_origin.y, seed.box_origin.z) + ivec3(v)) +
-            0.5f) *
-           seed.thresholds.z;
+    return barrier_voxel_centre(ivec3(seed.box_origin.x, seed.box_origin.y, seed.box_origin.z), v,
+                                seed.thresholds.z);
 }
 
 // The class of voxel v: geometry holds no fog; deadly fog is dangerous fog too.

@@ -6,6 +6,7 @@
 
 #include "brume/error.h"
 #include "brume/scene_validate.h"
+#include "world/barrier_field.h"
 
 namespace brume {
 
@@ -128,6 +129,11 @@ void check_frame(const VolumetricsDesc& desc, const VolumetricsFrame& frame) {
         fail("frame.exposure", "must be positive and finite");
     if (!(frame.previous_exposure > 0.0f) || !std::isfinite(frame.previous_exposure))
         fail("frame.previous_exposure", "must be positive and finite");
+    if (frame.barrier_geometry.occupancy) {
+        const BarrierGeometry& g = frame.barrier_geometry;
+        world::check_barrier_occupancy({g.occupancy, g.origin_m, g.texel_m},
+                                       "frame.barrier_geometry");
+    }
     if (!std::isfinite(frame.clock.time_s)) fail("frame.clock.time_s", "not finite");
     if (!std::isfinite(frame.clock.delta_time_s) || frame.clock.delta_time_s < 0.0f)
         fail("frame.clock.delta_time_s", "must be finite and not negative");

@@ -10,6 +10,8 @@
 //   5. froxel volume        depth, populate, in-scatter, integrate, apply -> the fog layer
 //                           (froxel/)
 //   6. composite            the layers over the engine's colour, far to near (composite/)
+//   7. barrier field        with a fog world: classify, seed, reduce, propagate, jump flood,
+//                           query (world/barrier_field.h); gameplay's, not the image's
 // build_graph() declares them in a core::FrameGraph; record() checks the frame, fills the
 // constants and uploads, and executes the graph.
 #include "brume/volumetrics.h"
@@ -167,6 +169,8 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
                     layers.fog = {&r.image(s.fog_in_scatter), &r.image(s.fog_transmittance)};
                 composite::record_composite_pass(rec, layers, r.image(target));
             });
+    // 7. The barrier field: the world volume's dangerous and deadly fog around the camera.
+    if (shape.barrier) s.barrier->declare(g, world::BarrierFogSource::world);
     g.compile();
     s.shape = shape;
     s.graph_built = true;
@@ -187,6 +191,15 @@ std::uint32_t sky_march_steps(Quality quality) {
             return 64;
     }
     return 40;
+}
+
+static world::BarrierSettings barrier_settings(const BarrierDesc& d) {
+    world::BarrierSettings s;
+    s.resolution = d.resolution;
+    s.voxel_m = d.voxel_m;
+    s.inside_density = d.inside_density;
+    s.solid_occupancy = d.solid_occupancy;
+    return s;
 }
 
 // Creates the froxel volume with the first frame that needs it.
@@ -213,6 +226,7 @@ std::unique_ptr<VolumetricsContext> VolumetricsContext::create(const Volumetrics
                                              VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     s.no_cascades =
         make_image(ctx, "no cascades", VK_FORMAT_R32_SFLOAT, 1, 1, gpu::ImageKind::image2d_array);
+    world::check_barrier_settings(barrier_settings(desc.barrier), "VolumetricsDesc.barrier");
     s.shadow_volume = std::make_unique<shadow::ShadowVolume>(
         ctx, *s.ring,
         shadow::shadow_volume_settings(desc.quality, desc.shadow_volume.range_m,
@@ -296,9 +310,10 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
     // The atmosphere's tables exist (and are invalidated) before the graph is shaped.
     const AtmosphereDesc& atmosphere = frame.media.atmosphere;
     prepare_atmosphere(s, atmosphere, frame.sun, frame.moon);
-    const GraphShape shape{atmosphere.enabled && s.sky_pass, atmosphere.enabled && s.options.sky,
-                           s.froxels && s.options.froxel_fog, s.options.fog_brute_force_steps,
-                           desc.color_output == ColorOutput::separate};
+    const GraphShape shape{
+        atmosphere.enabled && s.sky_pass,           atmosphere.enabled && s.options.sky,
+        s.froxels && s.options.froxel_fog,          s.options.fog_brute_force_steps,
+        desc.color_output == ColorOutput::separate, s.barrier != nullptr};
     if (!s.graph_built || !(shape == s.shape)) build_graph(s, shape);
     s.graph->begin_frame();
     if (cut || s.froxel_history_reset) s.graph->invalidate_history();
@@ -323,6 +338,20 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         s.world_inputs.indirection = &s.world_atlas->indirection();
         s.world_inputs.density = &s.world_atlas->density_layer();
         s.world_inputs.changed = !update.writes.empty() || update.indirection_changed;
+    }
+    if (shape.barrier) {
+        world::BarrierWorldSource source;
+        source.constants = s.world_atlas->constants();
+        source.indirection = &s.world_atlas->indirection();
+        source.density = &s.world_atlas->density_layer();
+        source.material = &s.world_atlas->material_layer();
+        const BarrierGeometry& g = frame.barrier_geometry;
+        const world::BarrierVolume occupancy{g.occupancy, g.origin_m, g.texel_m};
+        // Generated again when the world was written, the geometry's revision changed, or the
+        // box, the images or their mappings did (BarrierField decides those).
+        const bool changed = s.world_inputs.changed || g.revision != s.barrier_geometry_revision;
+        s.barrier_geometry_revision = g.revision;
+        s.barrier->prepare(camera.position, source, g.occupancy ? &occupancy : nullptr, changed);
     }
 
     froxel::FroxelFrame& f = s.froxel_frame;
@@ -414,11 +443,51 @@ FogWorld& VolumetricsContext::fog_world() {
         // leaves no half-made world behind.
         auto atlas = std::make_unique<world::WorldAtlas>(*s.context, *s.ring, s.desc.world);
         auto pass = std::make_unique<world::TileUpdatePass>(*s.context, *s.ring, *atlas);
+        std::unique_ptr<world::BarrierField> barrier;
+        if (s.desc.barrier.enabled)
+            barrier = std::make_unique<world::BarrierField>(
+                *s.context, *s.ring, barrier_settings(s.desc.barrier), "frame.barrier_geometry");
         s.world = std::make_unique<FogWorld>(s.desc.world);
         s.world_atlas = std::move(atlas);
         s.world_pass = std::move(pass);
+        s.barrier = std::move(barrier);
     }
     return *s.world;
+}
+
+static world::BarrierField& barrier_or_throw(VolumetricsState& s, const char* what) {
+    if (!s.barrier)
+        throw Error(fmt::format(
+            "{}: no barrier field runs (it is made with fog_world() when desc.barrier.enabled)",
+            what));
+    return *s.barrier;
+}
+
+BarrierTicket VolumetricsContext::request_barrier_distances(std::span<const glm::vec3> points) {
+    return barrier_or_throw(*state_, "request_barrier_distances")
+        .request_distances(points, "request_barrier_distances");
+}
+
+BarrierQueryStatus VolumetricsContext::barrier_query_status(const BarrierTicket& ticket) {
+    return state_->barrier ? state_->barrier->query_status(ticket) : BarrierQueryStatus::gone;
+}
+
+std::optional<std::vector<BarrierDistance>> VolumetricsContext::take_barrier_distances(
+    const BarrierTicket& ticket) {
+    if (!state_->barrier) return std::nullopt;
+    return state_->barrier->take_distances(ticket);
+}
+
+VolumetricsContext::BarrierFieldImage VolumetricsContext::barrier_field() {
+    VolumetricsState& s = *state_;
+    BarrierFieldImage out;
+    if (!s.barrier || !s.graph_built || !s.shape.barrier || !s.last_frame_number) return out;
+    const world::BarrierBox& box = s.barrier->box();
+    out.field = &s.graph->image(s.barrier->field());
+    out.origin_voxel = box.origin_voxel;
+    out.voxel_m = box.voxel_m;
+    out.range_m = box.range_m;
+    return out;
 }
 
 bool VolumetricsContext::has_fog_world() const {

@@ -16,6 +16,7 @@
 #include "froxel/froxel_volume.h"
 #include "gpu/recorder.h"
 #include "shadow/shadow_volume.h"
+#include "world/barrier_field.h"
 #include "world/tile_update_pass.h"
 #include "world/world_atlas.h"
 #include "shared/depth_convention.h"
@@ -29,6 +30,7 @@ struct GraphShape {
     bool froxels = false;
     std::uint32_t brute_force_steps = 0;
     bool separate_output = false;
+    bool barrier = false;  // the barrier field (with the fog world, desc.barrier.enabled)
     bool operator==(const GraphShape&) const = default;
 };
 
@@ -65,6 +67,10 @@ struct VolumetricsState {
     std::unique_ptr<world::WorldAtlas> world_atlas;
     std::unique_ptr<world::TileUpdatePass> world_pass;
     shadow::ShadowWorldInputs world_inputs;
+    // The barrier distance field around the camera, from the world volume's fog; made with
+    // the world when desc.barrier.enabled.
+    std::unique_ptr<world::BarrierField> barrier;
+    std::uint64_t barrier_geometry_revision = 0;  // the last frame's BarrierGeometry::revision
 
     // The atmosphere, sun and moon the tables were built for.
     AtmosphereDesc atmosphere;

@@ -107,14 +107,15 @@ BarrierBox barrier_box_around(const BarrierSettings& s, glm::vec3 camera_m, cons
     return b;
 }
 
-shd::BarrierSeedParams barrier_seed_params(const BarrierSettings& s, const BarrierBox& box,
-                                           const BarrierVolume& classification,
-                                           const BarrierVolume* occupancy) {
+shd::BarrierSeedParams barrier_seed_params_for(const BarrierSettings& s, const BarrierBox& box,
+                                               glm::vec3 classification_origin_m,
+                                               float classification_texel_m,
+                                               glm::ivec3 classification_texels,
+                                               const BarrierVolume* occupancy) {
     shd::BarrierSeedParams p{};
     p.box_origin = glm::ivec4(box.origin_voxel, int(box.resolution));
-    const gpu::ImageDesc& c = classification.image->desc();
-    p.classification_map = glm::vec4(classification.origin_m, 1.0f / classification.texel_m);
-    p.classification_extent = glm::ivec4(int(c.width), int(c.height), int(c.depth), 0);
+    p.classification_map = glm::vec4(classification_origin_m, 1.0f / classification_texel_m);
+    p.classification_extent = glm::ivec4(classification_texels, 0);
     if (occupancy) {
         const gpu::ImageDesc& o = occupancy->image->desc();
         p.occupancy_map = glm::vec4(occupancy->origin_m, 1.0f / occupancy->texel_m);
@@ -125,6 +126,15 @@ shd::BarrierSeedParams barrier_seed_params(const BarrierSettings& s, const Barri
     }
     p.thresholds = glm::vec4(s.inside_density, s.solid_occupancy, s.voxel_m, 0.0f);
     return p;
+}
+
+shd::BarrierSeedParams barrier_seed_params(const BarrierSettings& s, const BarrierBox& box,
+                                           const BarrierVolume& classification,
+                                           const BarrierVolume* occupancy) {
+    const gpu::ImageDesc& c = classification.image->desc();
+    return barrier_seed_params_for(s, box, classification.origin_m, classification.texel_m,
+                                   glm::ivec3(int(c.width), int(c.height), int(c.depth)),
+                                   occupancy);
 }
 
 shd::BarrierQueryParams barrier_query_params(const BarrierBox& box) {
@@ -167,9 +177,11 @@ BarrierField::~BarrierField() {
     if (no_geometry_) ring_.retire(std::move(no_geometry_));
 }
 
-void BarrierField::declare(core::FrameGraph& graph) {
+void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
     graph_ = &graph;
+    source_ = source;
     prepared_ = false;
+    generated_ = false;  // the graph's images are new
     const std::uint32_t n = settings_.resolution;
     auto volume = [&](std::string name, VkFormat format, std::uint32_t edge,
                       core::Lifetime lifetime) {
@@ -180,7 +192,10 @@ void BarrierField::declare(core::FrameGraph& graph) {
         d.extent = glm::uvec3(edge);
         return graph.create_image(d, lifetime);
     };
-    classification_ = graph.import_image("barrier classification");
+    classification_ = source == BarrierFogSource::world
+                          ? volume("barrier classification", VK_FORMAT_R16G16_SFLOAT, n,
+                                   core::Lifetime::transient)
+                          : graph.import_image("barrier classification");
     occupancy_ = graph.import_image("barrier occupancy");
     classes_ = volume("barrier classes", VK_FORMAT_R8_UINT, n, core::Lifetime::transient);
     sites_.clear();
@@ -204,6 +219,18 @@ void BarrierField::declare(core::FrameGraph& graph) {
         for (core::GraphImage s : nearest_) out.nearest.push_back(&g.image(s));
         return out;
     };
+    if (source == BarrierFogSource::world)
+        // Reads the world volume's images directly: they are written before the graph runs
+        // (the tile update), and the recorder orders them from their own state.
+        graph.add_pass(
+            "barrier classify", [&](core::PassBuilder& b) { b.write(classification_); },
+            [this](gpu::Recorder& rec, core::PassResources& g) {
+                if (!prepared_)
+                    throw Error(
+                        fmt::format("{}: prepare() the frame before the graph executes", where_));
+                if (generate_)
+                    record_barrier_classify_pass(rec, classify_, world_, g.image(classification_));
+            });
     graph.add_pass(
         "barrier seed",
         [&](core::PassBuilder& b) {
@@ -215,8 +242,9 @@ void BarrierField::declare(core::FrameGraph& graph) {
             if (!prepared_)
                 throw Error(
                     fmt::format("{}: prepare() the frame before the graph executes", where_));
-            record_barrier_seed_pass(rec, seed_, g.image(classification_), g.image(occupancy_),
-                                     g.image(classes_));
+            if (generate_)
+                record_barrier_seed_pass(rec, seed_, g.image(classification_), g.image(occupancy_),
+                                         g.image(classes_));
         });
     graph.add_pass(
         "barrier reduce",
@@ -225,6 +253,7 @@ void BarrierField::declare(core::FrameGraph& graph) {
             for (core::GraphImage s : sites_) b.write(s);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
+            if (!generate_) return;
             Images i = images(g);
             record_barrier_reduce_pass(rec, {g.image(classes_), i.sites, i.nearest,
                                              settings_.resolution, box_.origin_voxel});
@@ -237,6 +266,7 @@ void BarrierField::declare(core::FrameGraph& graph) {
             for (core::GraphImage s : nearest_) b.write(s);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
+            if (!generate_) return;
             Images i = images(g);
             record_barrier_propagate_pass(rec, {g.image(classes_), i.sites, i.nearest,
                                                 settings_.resolution, box_.origin_voxel});
@@ -249,6 +279,7 @@ void BarrierField::declare(core::FrameGraph& graph) {
             b.write(field_);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
+            if (!generate_) return;
             Images i = images(g);
             record_barrier_jump_flood_pass(
                 rec,
@@ -263,9 +294,29 @@ void BarrierField::declare(core::FrameGraph& graph) {
         });
 }
 
+void BarrierField::decide(bool changed, std::initializer_list<const void*> images) {
+    std::vector<std::byte> inputs;
+    auto add = [&](const void* p, std::size_t bytes) {
+        const auto* b = static_cast<const std::byte*>(p);
+        inputs.insert(inputs.end(), b, b + bytes);
+    };
+    add(&seed_, sizeof(seed_));
+    if (source_ == BarrierFogSource::world) add(&classify_, sizeof(classify_));
+    for (const void* image : images) add(&image, sizeof(image));
+    generate_ = changed || !generated_ || inputs != inputs_;
+    if (generate_) {
+        inputs_ = std::move(inputs);
+        generated_ = true;
+        ++generated_frames_;
+    }
+}
+
 void BarrierField::prepare(glm::vec3 camera_m, const BarrierVolume& classification,
-                           const BarrierVolume* occupancy) {
+                           const BarrierVolume* occupancy, bool changed) {
     if (!graph_) throw Error(fmt::format("{}: declare its passes in a frame graph first", where_));
+    if (source_ != BarrierFogSource::volume)
+        throw Error(fmt::format(
+            "{}: declared to classify the world volume: prepare it with the world source", where_));
     const BarrierBox box = barrier_box_around(settings_, camera_m, where_);
     check_barrier_classification(classification, where_);
     if (occupancy) check_barrier_occupancy(*occupancy, where_);
@@ -273,11 +324,36 @@ void BarrierField::prepare(glm::vec3 camera_m, const BarrierVolume& classificati
     seed_ = barrier_seed_params(settings_, box_, classification, occupancy);
     graph_->bind_import(classification_, *classification.image);
     graph_->bind_import(occupancy_, occupancy ? *occupancy->image : no_geometry_);
+    decide(changed, {classification.image, occupancy ? occupancy->image : nullptr});
     prepared_ = true;
 }
 
-BarrierTicket BarrierField::request_distances(std::span<const glm::vec3> points) {
-    return queries_.request(points, where_);
+void BarrierField::prepare(glm::vec3 camera_m, const BarrierWorldSource& world,
+                           const BarrierVolume* occupancy, bool changed) {
+    if (!graph_) throw Error(fmt::format("{}: declare its passes in a frame graph first", where_));
+    if (source_ != BarrierFogSource::world)
+        throw Error(fmt::format(
+            "{}: declared to read a classification volume: prepare it with that volume", where_));
+    const BarrierBox box = barrier_box_around(settings_, camera_m, where_);
+    check_barrier_world_source(world, where_);
+    if (occupancy) check_barrier_occupancy(*occupancy, where_);
+    box_ = box;
+    world_ = world;
+    classify_ =
+        barrier_classify_params(world.constants, box.origin_voxel, box.resolution, box.voxel_m);
+    // The classification is the box itself, one texel per voxel (texel centres on voxel
+    // centres, so the seed's trilinear read returns each texel as it is).
+    seed_ = barrier_seed_params_for(settings_, box_, box_.min_m(), box_.voxel_m,
+                                    glm::ivec3(int(box_.resolution)), occupancy);
+    graph_->bind_import(occupancy_, occupancy ? *occupancy->image : no_geometry_);
+    decide(changed, {world.indirection, world.density, world.material,
+                     occupancy ? occupancy->image : nullptr});
+    prepared_ = true;
+}
+
+BarrierTicket BarrierField::request_distances(std::span<const glm::vec3> points,
+                                              const char* where) {
+    return queries_.request(points, where ? where : where_);
 }
 
 std::optional<std::vector<BarrierDistance>> BarrierField::take_distances(

@@ -7,6 +7,8 @@
 // one jump-flood pass; gameplay reads it back at lists of points (barrier_query.h).
 //
 // Passes, declared into the frame graph in order (docs/pipeline.md, "The barrier field"):
+//   barrier classify    (barrier_world.cpp)            the world volume's fog as the
+//                                                      classification (world source only)
 //   barrier seed        (barrier_seed_pass.cpp)        classes of the box's voxels
 //   barrier reduce      (barrier_reduce_pass.cpp)      the site pyramid
 //   barrier propagate   (barrier_propagate_pass.cpp)   exact at the top, refined down
@@ -14,9 +16,12 @@
 //   barrier query       (barrier_query_pass.cpp)       gameplay's points
 //
 // Re-centring: the box snaps to whole voxels around the camera (so the field does not swim
-// under sub-voxel motion) and is regenerated whole each frame. Scrolling it toroidally and
-// updating only the new slab would not be right for a distance field: a fog entering at the
-// new edge changes distances up to the range (64 m) into the old box, so the whole box would
+// under sub-voxel motion) and is regenerated whole when anything it depends on changed: the
+// box (the camera crossed a voxel), a source's image or mapping, or a source's content (the
+// caller says so). Otherwise the passes record nothing and last frame's field stands, which
+// is then exactly what they would write again; the query pass runs every frame. Scrolling it
+// toroidally and updating only the new slab would not be right for a distance field: a fog entering
+// at the new edge changes distances up to the range (64 m) into the old box, so the whole box would
 // need propagating again anyway, and the transform is the cost, not the seed.
 #pragma once
 
@@ -31,6 +36,7 @@
 #include "core/frame_ring.h"
 #include "shared/barrier.h"
 #include "world/barrier_query.h"
+#include "world/barrier_world.h"
 
 namespace brume::world {
 
@@ -90,11 +96,21 @@ BarrierBox barrier_box_around(const BarrierSettings& settings, glm::vec3 camera_
 shd::BarrierSeedParams barrier_seed_params(const BarrierSettings& settings, const BarrierBox& box,
                                            const BarrierVolume& classification,
                                            const BarrierVolume* occupancy);
+// The same for a classification of `texels` texels of `texel_m` whose texel 0's corner is at
+// `origin_m` (the world source's: the box itself).
+shd::BarrierSeedParams barrier_seed_params_for(const BarrierSettings& settings,
+                                               const BarrierBox& box, glm::vec3 origin_m,
+                                               float texel_m, glm::ivec3 texels,
+                                               const BarrierVolume* occupancy);
 shd::BarrierQueryParams barrier_query_params(const BarrierBox& box);
 // Levels above the field's: the coarsest has BARRIER_COARSEST voxels along an edge.
 std::uint32_t barrier_levels(std::uint32_t resolution);
 // Bytes of every image the transform uses, the field included.
 std::uint64_t barrier_memory_bytes(std::uint32_t resolution);
+
+// Where the seed's fog comes from: a classification volume the caller made (an engine's own
+// fog, the tests' patterns) or the world volume's voxel fog, classified by the classify pass.
+enum class BarrierFogSource { volume, world };
 
 class BarrierField {
 public:
@@ -107,16 +123,25 @@ public:
     BarrierField& operator=(const BarrierField&) = delete;
 
     // Declares the passes and their images (the sources are imported images the field binds
-    // in prepare()).
-    void declare(core::FrameGraph& graph);
+    // in prepare()); `source` says which prepare() the frames call.
+    void declare(core::FrameGraph& graph, BarrierFogSource source = BarrierFogSource::volume);
     // Each frame, before the graph executes: the box around the camera and the sources,
     // checked and bound (occupancy null: no geometry). The previous frame's box stays when
     // this throws.
+    // `changed`: the sources' content differs from last frame's (a caller that cannot tell
+    // leaves it true, and the field is generated every frame).
     void prepare(glm::vec3 camera_m, const BarrierVolume& classification,
-                 const BarrierVolume* occupancy);
+                 const BarrierVolume* occupancy, bool changed = true);
+    // The same for a field declared with BarrierFogSource::world.
+    void prepare(glm::vec3 camera_m, const BarrierWorldSource& world,
+                 const BarrierVolume* occupancy, bool changed);
+    // Whether the prepared frame generates the field (false: last frame's stands).
+    bool generates() const { return generate_; }
+    std::uint64_t generated_frames() const { return generated_frames_; }
 
     // Gameplay's points for this frame's field (see BarrierQueries).
-    BarrierTicket request_distances(std::span<const glm::vec3> points);
+    // `where` names the request in errors (null: the field's own name).
+    BarrierTicket request_distances(std::span<const glm::vec3> points, const char* where = nullptr);
     std::optional<std::vector<BarrierDistance>> take_distances(const BarrierTicket& ticket);
     BarrierQueryStatus query_status(const BarrierTicket& ticket);
 
@@ -124,22 +149,36 @@ public:
     // The seed's classes (r8ui, N^3; transient: this frame's until the next executes), for
     // debug slices and the tests.
     core::GraphImage classes() const { return classes_; }
+    // The world source's classification (RG16F, N^3, transient), the classify pass's output.
+    core::GraphImage classification() const { return classification_; }
+    BarrierFogSource source() const { return source_; }
     const BarrierBox& box() const { return box_; }
     const BarrierSettings& settings() const { return settings_; }
 
 private:
+    // Whether this frame generates, from its parameters and source images against the last
+    // generated frame's.
+    void decide(bool changed, std::initializer_list<const void*> images);
+
     core::FrameRing& ring_;
     BarrierSettings settings_;
     const char* where_;
     std::uint32_t levels_ = 0;
     core::FrameGraph* graph_ = nullptr;
+    BarrierFogSource source_ = BarrierFogSource::volume;
     core::GraphImage classification_, occupancy_, classes_, field_;
     std::vector<core::GraphImage> sites_;    // [k - 1]: level k's sites, k = 1 .. levels
     std::vector<core::GraphImage> nearest_;  // [k]: level k's nearest sites, k = 0 .. levels
     gpu::Image no_geometry_;                 // 1^3 R8 of 0, bound when there is no occupancy
     BarrierBox box_;
     bool prepared_ = false;
+    bool generate_ = true;    // this frame's passes write the field
+    bool generated_ = false;  // the field holds a generated frame (since declare)
+    std::uint64_t generated_frames_ = 0;
+    std::vector<std::byte> inputs_;  // what the field was last generated from (decide())
     shd::BarrierSeedParams seed_{};
+    shd::BarrierClassifyParams classify_{};
+    BarrierWorldSource world_{};
     BarrierQueries queries_;
 };
 

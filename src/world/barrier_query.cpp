@@ -38,6 +38,7 @@ void BarrierQueries::harvest() {
         if (!slot.in_flight || slot.frame + ring_.frames_in_flight() > now) continue;
         Answer a;
         a.frame = slot.frame;
+        a.batch = slot.batch;
         a.distances.resize(slot.count);
         std::memcpy(a.distances.data(), slot.distances.mapped(), slot.count * sizeof(glm::vec4));
         a.taken.assign(slot.count, false);
@@ -51,16 +52,6 @@ void BarrierQueries::harvest() {
 
 BarrierTicket BarrierQueries::request(std::span<const glm::vec3> points, const char* where) {
     harvest();
-    if (batch_frame_ != ring_.frame()) {
-        batch_.clear();
-        batch_frame_ = ring_.frame();
-        batch_recorded_ = false;
-    }
-    if (batch_recorded_)
-        throw Error(fmt::format(
-            "{}.points: frame {}'s query pass is already recorded: request before the frame "
-            "graph executes",
-            where, batch_frame_));
     if (batch_.size() + points.size() > barrier_max_query_points)
         throw Error(fmt::format(
             "{}.points: {} points in one frame ({} requested now): at most {} a frame", where,
@@ -71,7 +62,7 @@ BarrierTicket BarrierQueries::request(std::span<const glm::vec3> points, const c
             throw Error(fmt::format("{}.points[{}]: ({}, {}, {}) is not a finite position", where,
                                     i, points[i].x, points[i].y, points[i].z));
     BarrierTicket t;
-    t.frame = batch_frame_;
+    t.batch = batch_id_;
     t.first = std::uint32_t(batch_.size());
     t.count = std::uint32_t(points.size());
     for (const glm::vec3& p : points) batch_.push_back(glm::vec4(p, 1.0f));
@@ -80,18 +71,16 @@ BarrierTicket BarrierQueries::request(std::span<const glm::vec3> points, const c
 
 void BarrierQueries::record(gpu::Recorder& rec, gpu::Image& field, shd::BarrierQueryParams params) {
     harvest();
-    if (batch_frame_ != ring_.frame()) {  // nothing requested this frame
-        batch_.clear();
-        batch_frame_ = ring_.frame();
-    }
-    batch_recorded_ = true;
+    const std::uint64_t batch = batch_id_++;
     if (batch_.empty()) return;
     Slot& slot = slots_[ring_.slot()];
     // The slot's last frame has completed and was harvested above: its buffers are free.
     std::memcpy(slot.points.mapped(), batch_.data(), batch_.size() * sizeof(glm::vec4));
-    slot.frame = batch_frame_;
+    slot.frame = ring_.frame();
+    slot.batch = batch;
     slot.count = std::uint32_t(batch_.size());
     slot.in_flight = true;
+    batch_.clear();
     params.count = glm::uvec4(slot.count, 0u, 0u, 0u);
     record_barrier_query_pass(rec, field, params, slot.points, slot.distances);
 }
@@ -99,23 +88,22 @@ void BarrierQueries::record(gpu::Recorder& rec, gpu::Image& field, shd::BarrierQ
 BarrierQueryStatus BarrierQueries::status(const BarrierTicket& ticket) {
     harvest();
     for (const Answer& a : answers_)
-        if (a.frame == ticket.frame)
+        if (a.batch == ticket.batch)
             return ticket.first + ticket.count <= a.distances.size() &&
                            (ticket.count == 0 || !a.taken[ticket.first])
                        ? BarrierQueryStatus::ready
                        : BarrierQueryStatus::gone;
     for (std::uint32_t s = 0; s < ring_.frames_in_flight(); ++s)
-        if (slots_[s].in_flight && slots_[s].frame == ticket.frame)
+        if (slots_[s].in_flight && slots_[s].batch == ticket.batch)
             return BarrierQueryStatus::pending;
-    if (ticket.frame == batch_frame_ && ticket.frame != UINT64_MAX)
-        return BarrierQueryStatus::pending;  // requested, its pass not yet recorded
+    if (ticket.batch == batch_id_) return BarrierQueryStatus::pending;  // not yet recorded
     return BarrierQueryStatus::gone;
 }
 
 std::optional<std::vector<BarrierDistance>> BarrierQueries::take(const BarrierTicket& ticket) {
     if (status(ticket) != BarrierQueryStatus::ready) return std::nullopt;
     for (Answer& a : answers_) {
-        if (a.frame != ticket.frame) continue;
+        if (a.batch != ticket.batch) continue;
         std::vector<BarrierDistance> out(ticket.count);
         for (std::uint32_t i = 0; i < ticket.count; ++i) {
             const glm::vec4& d = a.distances[ticket.first + i];

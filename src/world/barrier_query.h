@@ -1,9 +1,10 @@
 // Gameplay's questions to the barrier field: the dangerous and deadly distances at a list of
-// world points, answered without a stall. A request in frame F returns a ticket; the query
-// pass of frame F samples that frame's field into the ring slot's host-visible buffer, and
-// the answer is read on the CPU once frame F has completed, which the frames-in-flight
-// contract (core/frame_ring.h) promises when frame F + frames_in_flight records. Nothing
-// waits on the GPU.
+// world points, answered without a stall. A request returns a ticket for the next query pass
+// to be recorded (batch B, one per recorded frame); the query pass of that frame F samples
+// the frame's field into the ring slot's host-visible buffer, and the answer is read on the
+// CPU once frame F has completed, which the frames-in-flight contract (core/frame_ring.h)
+// promises when frame F + frames_in_flight records. Nothing waits on the GPU. The public
+// types (tickets, answers, limits) are brume/barrier.h's.
 #pragma once
 
 #include <array>
@@ -15,43 +16,13 @@
 
 #include <glm/glm.hpp>
 
+#include "brume/barrier.h"
 #include "brume/gpu_resources.h"
 #include "core/frame_ring.h"
 #include "gpu/recorder.h"
 #include "shared/barrier.h"
 
 namespace brume::world {
-
-// Points per frame, all requests together: 64 KiB of points a ring slot. Gameplay asks about
-// a few dozen (players, NPCs, projectiles); a frame's worth of thousands is a bug.
-inline constexpr std::uint32_t barrier_max_query_points = 4096;
-// Frames an answer is kept after it arrived; an answer not taken by then is dropped, so
-// forgotten tickets cannot grow memory.
-inline constexpr std::uint32_t barrier_answer_keep_frames = 8;
-
-enum class BarrierReach : std::uint32_t {
-    within,  // the point lies in the box: the distances are measured
-    beyond,  // outside the box (farther than the range from the camera along an axis): the
-             // field knows nothing there and the distances are 0, not a measurement
-};
-
-struct BarrierDistance {
-    float dangerous_m = 0.0f;  // signed: negative inside dangerous (or deadly) fog
-    float deadly_m = 0.0f;     // signed: negative inside deadly fog
-    BarrierReach reach = BarrierReach::beyond;
-};
-
-struct BarrierTicket {
-    std::uint64_t frame = UINT64_MAX;  // the frame whose field answers it
-    std::uint32_t first = 0;           // its points in that frame's batch
-    std::uint32_t count = 0;
-};
-
-enum class BarrierQueryStatus {
-    pending,  // its frame has not completed yet
-    ready,    // take() returns the answer
-    gone,     // taken, dropped after barrier_answer_keep_frames, or never issued
-};
 
 class BarrierQueries {
 public:
@@ -61,11 +32,11 @@ public:
     BarrierQueries(const BarrierQueries&) = delete;
     BarrierQueries& operator=(const BarrierQueries&) = delete;
 
-    // Points for this frame's query pass. Throws brume::Error naming `where`.points[i] for a
-    // non-finite point, and the limit when this frame's points would exceed
-    // barrier_max_query_points or the frame's query pass has already been recorded.
+    // Points for the next query pass recorded (this frame's, or the next frame's once this
+    // frame's is recorded). Throws brume::Error naming `where`.points[i] for a non-finite
+    // point, and the limit when the batch's points would exceed barrier_max_query_points.
     BarrierTicket request(std::span<const glm::vec3> points, const char* where);
-    // This frame's query pass over `field` (the box in `params`).
+    // This frame's query pass over `field` (the box in `params`): answers the batch so far.
     void record(gpu::Recorder& rec, gpu::Image& field, shd::BarrierQueryParams params);
 
     BarrierQueryStatus status(const BarrierTicket& ticket);
@@ -79,20 +50,21 @@ private:
     struct Slot {
         gpu::Buffer points;     // host-visible: this frame's points (vec4)
         gpu::Buffer distances;  // host-visible: the answers (vec4: dangerous, deadly, within)
-        std::uint64_t frame = UINT64_MAX;
+        std::uint64_t frame = UINT64_MAX;  // the ring frame that recorded it
+        std::uint64_t batch = UINT64_MAX;
         std::uint32_t count = 0;
         bool in_flight = false;
     };
     struct Answer {
-        std::uint64_t frame = 0;
+        std::uint64_t frame = 0;  // the ring frame that recorded it
+        std::uint64_t batch = 0;
         std::vector<glm::vec4> distances;
         std::vector<bool> taken;  // per ticket's first point: one take per ticket
     };
     core::FrameRing& ring_;
     std::array<Slot, core::k_max_frames_in_flight> slots_;
-    std::vector<glm::vec4> batch_;  // this frame's points so far
-    std::uint64_t batch_frame_ = UINT64_MAX;
-    bool batch_recorded_ = false;
+    std::vector<glm::vec4> batch_;  // the next query pass's points so far
+    std::uint64_t batch_id_ = 0;    // the next query pass's batch
     std::deque<Answer> answers_;
 };
 

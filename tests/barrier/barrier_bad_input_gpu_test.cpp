@@ -82,20 +82,27 @@ TEST_F(BarrierBadInputGpu, SourcesCameraAndQueriesNameTheField) {
 
     // Queries: over the limit, non-finite points; the frame's points so far are kept.
     runner.frame(camera, sources.classification_volume, nullptr, [&] {
-        const std::vector<glm::vec3> many(world::barrier_max_query_points + 1, camera);
+        const std::vector<glm::vec3> many(barrier_max_query_points + 1, camera);
         const std::string over = error_of([&] { field.request_distances(many); });
         EXPECT_MENTIONS(over, "barrier.points");
         EXPECT_MENTIONS(over, "4096");
         const std::vector<glm::vec3> bad = {camera, glm::vec3(0.0f, NAN, 0.0f)};
         EXPECT_MENTIONS(error_of([&] { field.request_distances(bad); }), "barrier.points[1]");
-        const std::vector<glm::vec3> all(world::barrier_max_query_points, camera);
+        const std::vector<glm::vec3> all(barrier_max_query_points, camera);
         field.request_distances(all);  // exactly the limit is fine
         EXPECT_MENTIONS(error_of([&] { field.request_distances(std::span(all).first(1)); }),
                         "at most 4096 a frame");
     });
-    // A request after the frame's query pass was recorded is refused, not lost.
-    EXPECT_MENTIONS(error_of([&] { field.request_distances(std::vector<glm::vec3>{camera}); }),
-                    "already recorded");
+    // A request after the frame's query pass was recorded waits for the next frame's pass: it
+    // is neither refused nor lost, and that frame's limit is its own.
+    const BarrierTicket late = field.request_distances(std::vector<glm::vec3>{camera});
+    EXPECT_EQ(field.query_status(late), BarrierQueryStatus::pending);
+    runner.frame(camera, sources.classification_volume, nullptr);
+    for (int f = 0; f < 2 && field.query_status(late) == BarrierQueryStatus::pending; ++f)
+        runner.frame(camera, sources.classification_volume, nullptr);
+    const auto answer = field.take_distances(late);
+    ASSERT_TRUE(answer.has_value());
+    EXPECT_EQ(answer->size(), 1u);
 }
 
 TEST_F(BarrierBadInputGpu, SettingsAreCheckedWhenTheFieldIsMade) {

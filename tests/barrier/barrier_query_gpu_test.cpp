@@ -74,24 +74,25 @@ TEST_F(BarrierQueryGpu, AnswersArriveAfterFramesInFlightAndMatchTheField) {
                                          camera + glm::vec3(0.0f, 40.0f, 0.0f),
                                          camera - glm::vec3(0.0f, 0.0f, 1000.0f)};
         const std::size_t within = 7;
-        world::BarrierTicket first, second;
+        BarrierTicket first, second;
         runner.frame(camera, sources.classification_volume, nullptr, [&] {
             first = runner.field().request_distances(std::span(points).first(4));
             second = runner.field().request_distances(std::span(points).subspan(4));
         });
-        const std::uint64_t requested = first.frame;
+        // Both requests go to the frame's query pass, the runner's next_frame() - 1.
+        EXPECT_EQ(first.batch, second.batch);
+        const std::uint64_t requested = runner.next_frame() - 1;
         // Not answered while the frame may still run: pending for frames_in_flight - 1 more
         // frames, each status call returning at once (nothing waits on the GPU).
-        EXPECT_EQ(runner.field().query_status(first), world::BarrierQueryStatus::pending);
+        EXPECT_EQ(runner.field().query_status(first), BarrierQueryStatus::pending);
         EXPECT_FALSE(runner.field().take_distances(first).has_value());
-        std::optional<std::vector<world::BarrierDistance>> a, b;
+        std::optional<std::vector<BarrierDistance>> a, b;
         while (!a) {
             runner.frame(camera, sources.classification_volume, nullptr, [&] {
                 a = runner.field().take_distances(first);
                 b = runner.field().take_distances(second);
                 if (!a) {
-                    EXPECT_EQ(runner.field().query_status(second),
-                              world::BarrierQueryStatus::pending);
+                    EXPECT_EQ(runner.field().query_status(second), BarrierQueryStatus::pending);
                 }
             });
             ASSERT_LE(runner.next_frame(), requested + frames_in_flight + 1);
@@ -99,7 +100,7 @@ TEST_F(BarrierQueryGpu, AnswersArriveAfterFramesInFlightAndMatchTheField) {
         // Answered in the frame frames_in_flight after the request's, not before.
         EXPECT_EQ(runner.next_frame() - 1, requested + frames_in_flight);
         ASSERT_TRUE(b.has_value());
-        EXPECT_EQ(runner.field().query_status(first), world::BarrierQueryStatus::gone);
+        EXPECT_EQ(runner.field().query_status(first), BarrierQueryStatus::gone);
 
         // The answers are the field sampled by the same body on the CPU: float rounding of
         // the decode and seven lerps of values below the 16 m range, ~2e-5 m; bound 5e-5 m.
@@ -107,18 +108,18 @@ TEST_F(BarrierQueryGpu, AnswersArriveAfterFramesInFlightAndMatchTheField) {
         shd::FieldSampler sampler;
         sampler.query = world::barrier_query_params(runner.field().box());
         sampler.texels = &texels;
-        std::vector<world::BarrierDistance> answers = *a;
+        std::vector<BarrierDistance> answers = *a;
         answers.insert(answers.end(), b->begin(), b->end());
         ASSERT_EQ(answers.size(), points.size());
         for (std::size_t i = 0; i < points.size(); ++i) {
             SCOPED_TRACE(i);
             if (i < within) {
-                ASSERT_EQ(answers[i].reach, world::BarrierReach::within);
+                ASSERT_EQ(answers[i].reach, BarrierReach::within);
                 const glm::vec2 expected = sampler.barrier_distance_at(points[i]);
                 EXPECT_NEAR(answers[i].dangerous_m, expected.x, 5e-5f);
                 EXPECT_NEAR(answers[i].deadly_m, expected.y, 5e-5f);
             } else {
-                EXPECT_EQ(answers[i].reach, world::BarrierReach::beyond);
+                EXPECT_EQ(answers[i].reach, BarrierReach::beyond);
                 EXPECT_EQ(answers[i].dangerous_m, 0.0f);
             }
         }
@@ -142,7 +143,7 @@ TEST_F(BarrierQueryGpu, MemoryFlatOverManyFrames) {
         for (const auto& r : ctx().memory_report()) bytes += r.bytes;
         return bytes;
     };
-    std::vector<world::BarrierTicket> tickets;
+    std::vector<BarrierTicket> tickets;
     std::uint64_t after_warmup = 0;
     const std::vector<glm::vec3> points(64, glm::vec3(origin) + 9.5f);
     for (int f = 0; f < 60; ++f) {
@@ -158,7 +159,7 @@ TEST_F(BarrierQueryGpu, MemoryFlatOverManyFrames) {
     EXPECT_EQ(total(), after_warmup);
     EXPECT_EQ(runner.ring().retired(), 0u);
     // An answer not taken within barrier_answer_keep_frames of its arrival is gone.
-    EXPECT_EQ(runner.field().query_status(tickets[40]), world::BarrierQueryStatus::gone);
+    EXPECT_EQ(runner.field().query_status(tickets[40]), BarrierQueryStatus::gone);
 }
 
 }  // namespace

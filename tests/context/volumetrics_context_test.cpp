@@ -373,6 +373,29 @@ TEST_F(VolumetricsContextTest, ADescriptionItCannotServeIsRefused) {
     desc.color_format = VK_FORMAT_B10G11R11_UFLOAT_PACK32;
     EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }),
                 HasSubstr("VolumetricsDesc.color_format"));
+    desc.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    desc.barrier.resolution = 48;
+    EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }),
+                HasSubstr("VolumetricsDesc.barrier.resolution: 48"));
+    desc.barrier.resolution = 128;
+    desc.barrier.inside_density = NAN;
+    EXPECT_THAT(test::error_message_of([&] { VolumetricsContext::create(desc); }),
+                HasSubstr("VolumetricsDesc.barrier.inside_density"));
+}
+
+// Gameplay's barrier queries need a barrier field: without a fog world there is none, and
+// the request says so rather than answering nothing; an engine's geometry that is not an
+// R8 3D volume is refused before anything is recorded.
+TEST_F(VolumetricsFrameCheck, BarrierRequestsAndGeometryThatCannotBeUsedAreRefused) {
+    const std::vector<glm::vec3> points = {glm::vec3(0.0f)};
+    EXPECT_THAT(test::error_message_of([&] { volumetrics->request_barrier_distances(points); }),
+                HasSubstr("request_barrier_distances: no barrier field"));
+    EXPECT_EQ(volumetrics->barrier_query_status(BarrierTicket{}), BarrierQueryStatus::gone);
+    EXPECT_FALSE(volumetrics->take_barrier_distances(BarrierTicket{}).has_value());
+    EXPECT_EQ(volumetrics->barrier_field().field, nullptr);
+    frame.barrier_geometry.occupancy = &depth;
+    expect_refused("frame.barrier_geometry.occupancy: image 'depth' is not a 3D image");
+    frame.barrier_geometry.occupancy = nullptr;
 }
 
 }  // namespace

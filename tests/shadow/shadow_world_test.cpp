@@ -20,6 +20,7 @@
 #include "shadow/shadow_readback.h"
 #include "shadow/shadow_volume.h"
 #include "world/world_gpu_rig.h"
+#include "world/world_readback.h"
 
 namespace brume {
 
@@ -117,30 +118,6 @@ TEST_F(ShadowWorld, SweptVoxelFogMatchesTheFieldsOpticalDepth) {
     EXPECT_EQ(volume.accumulated_frames(), 1u);
 }
 
-}  // namespace brume
-
-namespace brume {
-namespace {
-
-std::vector<std::uint8_t> read_blocks(gpu::Context& ctx, gpu::Image& image,
-                                      std::uint32_t bytes_per_block) {
-    const auto& d = image.desc();
-    const std::uint64_t bytes =
-        std::uint64_t(d.width / 4) * (d.height / 4) * d.depth * bytes_per_block;
-    gpu::Buffer out =
-        gpu::Buffer::create(ctx, "world blocks readback", bytes, 0, gpu::MemoryUse::readback);
-    test::submit_and_wait([&](VkCommandBuffer cmd) {
-        gpu::Recorder rec(ctx, cmd);
-        rec.copy_image_to_buffer(image, out);
-        rec.make_host_visible(out);
-    });
-    std::vector<std::uint8_t> v(bytes);
-    std::memcpy(v.data(), out.mapped(), bytes);
-    return v;
-}
-
-}  // namespace
-
 // A scene's fog model instance, placed by the demo host in the context's world volume,
 // shadows the ground through the shadow volume in real frames: once the world is written
 // (its model tiles load on a thread, so the first frames may wait) and 8 more frames have
@@ -196,12 +173,7 @@ TEST_F(ShadowWorld, AScenesVoxelFogShadowsTheGround) {
     const std::vector<std::uint16_t> indirection(
         vc.fog_world().update(s.camera.position).indirection.begin(),
         vc.fog_world().update(s.camera.position).indirection.end());
-    const world::WorldVolumeField field(
-        atlas.constants(), indirection,
-        world::decode_world_layers(atlas.atlas_tiles(),
-                                   read_blocks(ctx(), atlas.distance_layer(), 8),
-                                   read_blocks(ctx(), atlas.density_layer(), 16),
-                                   read_blocks(ctx(), atlas.material_layer(), 16)));
+    const world::WorldVolumeField field = test::read_world_field(ctx(), atlas, indirection);
     const io::ImageR32F vis = io::read_image_channel(ctx(), host.sun_visibility());
     const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host.depth());
     shd::HostCpuEvaluator e;

@@ -1,0 +1,195 @@
+// The barrier classified from the world volume (world/barrier_world.h): the classify pass
+// against its CPU twin over the decoded field the GPU samples, the seed's classes that follow
+// from it, and the field the transform makes of them against the exact transform.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <glm/gtc/packing.hpp>
+#include <gtest/gtest.h>
+
+#include "barrier/barrier_gpu.h"
+#include "world/barrier_cpu.h"
+#include "world/barrier_world.h"
+#include "world/world_gpu_rig.h"
+
+namespace brume {
+namespace {
+
+class BarrierWorldGpu : public test::GpuTest {};
+
+// The composite scene of the world tests (five instances of four models over 4 x 2 x 3 cells
+// of 60 m), its soft sphere dangerous and its carved box deadly, the rest harmless.
+struct DangerScene : test::CompositeScene {
+    explicit DangerScene(const WorldVolumeSettings& s) : CompositeScene(s) {
+        instances[0].material.danger = DangerClass::dangerous;
+        instances[1].material.danger = DangerClass::deadly;
+        update.instances = instances;
+    }
+};
+
+// The material ids a filtered fetch blended: the smallest and largest id of its 8 texels.
+glm::uvec2 material_ids(const world::WorldVolumeField::Footprint& fp) {
+    const float ids = float(shd::WORLD_MATERIAL_IDS - 1u);
+    return {std::uint32_t(std::lround(fp.material_lo.w * ids)),
+            std::uint32_t(std::lround(fp.material_hi.w * ids))};
+}
+
+TEST_F(BarrierWorldGpu, ClassifiedWorldMatchesTwinAndExactTransform) {
+    const WorldVolumeSettings settings = test::test_world_settings();
+    test::WorldRig rig(ctx(), settings);
+    DangerScene scene(settings);
+    rig.record(scene.update);
+    const world::WorldVolumeField field(rig.atlas.constants(), scene.indirection,
+                                        rig.read_layers());
+
+    // 64^3 voxels of 2 m around a camera between the two harmful instances: the box spans
+    // most of the world, the sphere and the box's near half.
+    world::BarrierSettings bs;
+    bs.resolution = 64;
+    bs.voxel_m = 2.0f;
+    const std::uint32_t n = bs.resolution;
+    core::FrameRing ring(ctx(), 2);
+    core::FrameGraph graph(ctx(), ring, 1, 1);
+    world::BarrierField barrier(ctx(), ring, bs);
+    barrier.declare(graph, world::BarrierFogSource::world);
+    world::BarrierWorldSource source;
+    source.constants = rig.atlas.constants();
+    source.indirection = &rig.atlas.indirection();
+    source.density = &rig.atlas.density_layer();
+    source.material = &rig.atlas.material_layer();
+    const glm::vec3 camera(-5.0f, 2.0f, -6.0f);
+    ring.begin_frame(1);
+    barrier.prepare(camera, source, nullptr, true);
+    graph.begin_frame();
+    test::submit_and_wait([&](VkCommandBuffer cmd) {
+        gpu::Recorder rec(ctx(), cmd);
+        graph.execute(rec);
+    });
+    const world::BarrierBox box = barrier.box();
+    const std::size_t voxels = std::size_t(n) * n * n;
+
+    // The classification, as the GPU wrote it (RG16F) and as the twin samples it.
+    const auto bytes = gpu::readback_image(ctx(), graph.image(barrier.classification()));
+    ASSERT_EQ(bytes.size(), voxels * 4);
+    std::vector<std::uint16_t> half(voxels * 2);
+    std::memcpy(half.data(), bytes.data(), bytes.size());
+    const shd::BarrierClassifyParams params =
+        world::barrier_classify_params(source.constants, box.origin_voxel, n, box.voxel_m);
+    const std::vector<glm::vec2> cpu = world::barrier_classify_cpu(params, field);
+
+    // Per texel, the bound the world sampling tests derive for lavapipe's sampler against
+    // the C++ filter (tests/world/world_sampling_test.cpp): one 8-bit step plus 3 x 2^-8 of
+    // the 8 texels' spread in the density code (x WORLD_DENSITY_MAX), and the half float's
+    // rounding (2^-11 relative). Where the fetch blends texels of different material ids the
+    // nearest id after filtering may differ by one between the two samplers, so a danger
+    // class may differ there: those texels are counted, not compared.
+    std::size_t compared = 0, mixed = 0, worse = 0, dangerous = 0, deadly = 0;
+    for (std::uint32_t z = 0; z < n; ++z)
+        for (std::uint32_t y = 0; y < n; ++y)
+            for (std::uint32_t x = 0; x < n; ++x) {
+                const std::size_t i = (std::size_t(z) * n + y) * n + x;
+                const glm::vec3 p = shd::barrier_voxel_centre(box.origin_voxel, {x, y, z}, 2.0f);
+                world::WorldVolumeField::Footprint fp;
+                const shd::WorldFogSample w = field.sample(p, fp);
+                const glm::vec2 g(glm::unpackHalf1x16(half[2 * i]),
+                                  glm::unpackHalf1x16(half[2 * i + 1]));
+                dangerous += cpu[i].x >= bs.inside_density;
+                deadly += cpu[i].y >= bs.inside_density;
+                const glm::uvec2 ids = material_ids(fp);
+                if (fp.filtered &&
+                    ids.x / shd::WORLD_NOISE_TYPES != ids.y / shd::WORLD_NOISE_TYPES) {
+                    ++mixed;
+                    continue;
+                }
+                const double du = 1.0 / 255.0 + 3.0 / 256.0 * (fp.field_hi.y - fp.field_lo.y);
+                const double allowed = du * shd::WORLD_DENSITY_MAX + 1e-3 * double(w.density);
+                for (int c = 0; c < 2; ++c) worse += std::abs(double(g[c] - cpu[i][c])) > allowed;
+                ++compared;
+            }
+    std::printf(
+        "world classification: %zu voxels compared, %zu at a danger boundary, %zu beyond the "
+        "sampler's bound; %zu dangerous, %zu deadly\n",
+        compared, mixed, worse, dangerous, deadly);
+    EXPECT_EQ(worse, 0u);
+    // Both harmful fogs lie in the box, and a danger boundary is a thin shell of blends.
+    EXPECT_GT(dangerous, voxels / 100);
+    EXPECT_GT(deadly, voxels / 200);
+    EXPECT_LT(mixed, voxels / 10);
+
+    // The seed of the GPU's classification (the twin of the seed pass over the classification
+    // read back), and the field of the transform against the exact transform of those
+    // classes: the transform's own bounds (tests/barrier/barrier_field_gpu_test.cpp: at most
+    // 0.97 voxel, mean at most 0.033 on surfaces; never below the exact).
+    std::vector<glm::vec2> gpu_classification(voxels);
+    for (std::size_t i = 0; i < voxels; ++i)
+        gpu_classification[i] = {glm::unpackHalf1x16(half[2 * i]),
+                                 glm::unpackHalf1x16(half[2 * i + 1])};
+    const shd::BarrierSeedParams seed = world::barrier_seed_params_for(
+        bs, box, box.min_m(), box.voxel_m, glm::ivec3(int(n)), nullptr);
+    const std::vector<std::uint8_t> classes = world::barrier_seed_cpu(
+        seed, {glm::ivec3(int(n)), gpu_classification}, {glm::ivec3(1), {}});
+    const auto gpu_class_bytes = gpu::readback_image(ctx(), graph.image(barrier.classes()));
+    ASSERT_EQ(gpu_class_bytes.size(), voxels);
+    EXPECT_EQ(0, std::memcmp(gpu_class_bytes.data(), classes.data(), voxels))
+        << "the seed pass read the classification differently from its twin";
+
+    const auto field_bytes = gpu::readback_image(ctx(), graph.image(barrier.field()));
+    std::vector<glm::i16vec2> snorm(voxels);
+    std::memcpy(snorm.data(), field_bytes.data(), voxels * 4);
+    const std::vector<glm::vec2> exact = world::barrier_exact_distances(classes, n);
+    const float scale = box.voxel_m / box.range_m;
+    double worst = 0.0, sum = 0.0;
+    std::size_t measured = 0, below = 0;
+    for (std::size_t i = 0; i < voxels; ++i)
+        for (int c = 0; c < 2; ++c) {
+            if (!std::isfinite(exact[i][c]) || std::abs(exact[i][c]) * scale >= 1.0f) continue;
+            const double got = double(snorm[i][c]) / shd::BARRIER_SNORM_STEPS / scale;
+            const double err = std::abs(got) - std::abs(double(exact[i][c]));
+            // One SNORM step of quantisation either way.
+            below += err < -1.0 / shd::BARRIER_SNORM_STEPS / scale;
+            worst = std::max(worst, std::abs(err));
+            sum += std::abs(err);
+            ++measured;
+        }
+    std::printf("world barrier field: %zu distances, worst %.3f voxel, mean %.4f voxel\n", measured,
+                worst, sum / double(measured));
+    EXPECT_GT(measured, voxels / 2);
+    EXPECT_EQ(below, 0u);
+    EXPECT_LE(worst, 0.97 + 1e-3);
+    EXPECT_LE(sum / double(measured), 0.033);
+
+    // Both kinds of harm are in the box, apart: dangerous fog that is not deadly, and deadly.
+    std::size_t only_dangerous = 0, in_deadly = 0;
+    for (std::uint8_t c : classes) {
+        only_dangerous += c == shd::BARRIER_DANGEROUS;
+        in_deadly += (c & shd::BARRIER_DEADLY) != 0;
+    }
+    EXPECT_GT(only_dangerous, voxels / 200);
+    EXPECT_GT(in_deadly, voxels / 200);
+
+    // Generated again only when something it depends on changed: a camera move within its
+    // voxel and an unchanged world keep last frame's field (the passes record nothing, and
+    // the field reads back the same), a move across a voxel or a world write generate it.
+    auto run = [&](std::uint64_t frame, glm::vec3 at, bool world_changed) {
+        ring.begin_frame(frame);
+        barrier.prepare(at, source, nullptr, world_changed);
+        const bool generates = barrier.generates();
+        graph.begin_frame();
+        test::submit_and_wait([&](VkCommandBuffer cmd) {
+            gpu::Recorder rec(ctx(), cmd);
+            graph.execute(rec);
+        });
+        return generates;
+    };
+    const std::uint64_t before = barrier.generated_frames();
+    EXPECT_FALSE(run(2, camera + glm::vec3(0.3f, 0.2f, 0.4f), false));
+    EXPECT_EQ(gpu::readback_image(ctx(), graph.image(barrier.field())), field_bytes);
+    EXPECT_TRUE(run(3, camera + glm::vec3(2.0f, 0.0f, 0.0f), false));
+    EXPECT_TRUE(run(4, camera + glm::vec3(2.0f, 0.0f, 0.0f), true));
+    EXPECT_FALSE(run(5, camera + glm::vec3(2.0f, 0.0f, 0.0f), false));
+    EXPECT_EQ(barrier.generated_frames(), before + 2);
+}
+
+}  // namespace
+}  // namespace brume
