@@ -16,15 +16,31 @@
 //             G = the extinction per unit density k (1/m, the instances' materials weighted
 //             by density) on a log scale over [WORLD_K_MIN, WORLD_K_MAX].
 //             sigma_t = density x k.
-//   material  BC3: RGB = the scattering albedo (weighted by density), A = noise type / 3
-//             (the detail noise's four channels land on 0, 85, 170, 255 exactly).
+//   material  BC3: RGB = the scattering albedo (weighted by density), A = the material id / 11,
+//             id = danger class x 4 + noise type (12 ids, 23.2 8-bit steps apart): the
+//             detail noise channel and the barrier's danger class (none, dangerous, deadly).
+//             The danger class is the high part, so that filtering between fog of no danger
+//             and deadly fog passes through dangerous fog, never back to none (monotone).
 // Precision (8-bit BC endpoints; one 8-bit step is 1/255): density 2/255 = 0.0078 per step
 // plus BC4's in-block rounding (about 1/14 of a block's range); k to 4.2% per step (2.1%
-// for a block of one material); albedo to BC1's colour error (a few steps); the noise type
-// exactly (one type per block, or the nearest after filtering). Thin fog is a material of
-// small k (down to 1e-4 /m, 30 km visibility), dense fog one of large k (up to 4 /m): the
-// log scale keeps the same relative precision over the whole range, where a linear one
-// would leave thin fog a fraction of one step.
+// for a block of one material); albedo to BC1's colour error (a few steps). Thin fog is a
+// material of small k (down to 1e-4 /m, 30 km visibility), dense fog one of large k (up to
+// 4 /m): the log scale keeps the same relative precision over the whole range, where a
+// linear one would leave thin fog a fraction of one step.
+// The material id decodes to the nearest id. BC3's alpha is BC4's: 8 levels evenly spaced
+// between two 8-bit endpoints per 4x4 block. A block of one or two ids holds them exactly
+// (the endpoints). With the endpoints at a block's extreme ids, a block whose ids span s ids
+// has every id within s / 14 of a level, so up to s = 6 it decodes exactly too (the levels'
+// 8-bit rounding is 0.04 of an id); the search minimises the block's squared error, so this
+// is what it beats on the whole block, not a bound per texel. A block of 3+ ids spanning 7
+// or more (far-apart ids meeting: fog of no danger against deadly fog) can put an id off by
+// one either way, which changes the noise type and, at a class's first or last id, the danger
+// class (to the next class up or down). Measured (tests/world/tile_composite_gpu_test.cpp,
+// lavapipe): a composite of five materials (ids 0, 1, 4, 6, 11) has 4 of 98,304 texels off
+// by one id, one of three overlapping spheres of the three classes (ids 1, 7, 8) 2; all in
+// blocks spanning 7+ ids (70 and 35 of 6,144 blocks), none in another danger class, none in
+// the 166 blocks of 3+ ids spanning at most 6. Filtering then rounds the blend to the
+// nearest id (a blend between two classes passes through the class between them).
 #ifndef BRUME_SHARED_WORLD_VOLUME_H
 #define BRUME_SHARED_WORLD_VOLUME_H
 
@@ -45,8 +61,14 @@ BR_CONST float WORLD_DENSITY_MAX = 2.0f;
 // The extinction per unit density the layer holds (1/m): materials outside are refused.
 BR_CONST float WORLD_K_MIN = 1.0e-4f;
 BR_CONST float WORLD_K_MAX = 4.0f;
-// The detail noise's channels (types); the material layer's alpha holds type / 3.
+// The detail noise's channels (types) and the barrier's danger classes (brume::DangerClass:
+// none, dangerous, deadly); the material layer's alpha holds the material id / 11.
 BR_CONST uint WORLD_NOISE_TYPES = 4u;
+BR_CONST uint WORLD_DANGER_NONE = 0u;
+BR_CONST uint WORLD_DANGER_DANGEROUS = 1u;
+BR_CONST uint WORLD_DANGER_DEADLY = 2u;
+BR_CONST uint WORLD_DANGER_CLASSES = 3u;
+BR_CONST uint WORLD_MATERIAL_IDS = WORLD_DANGER_CLASSES * WORLD_NOISE_TYPES;
 // sqrt(3) / 2 voxels: the most a trilinear blend of a 1-Lipschitz distance's samples can
 // exceed the distance (at a cell's centre). Taken off every stored distance so that the
 // world volume's *filtered* distance stays a lower bound, as the bake does for models.
@@ -81,7 +103,8 @@ BR_CONST uint WORLD_MODEL_TILE_ABSENT = 3u;  // compressed, not in the model atl
 struct GpuWorldInstance {
     mat4 world_to_model;  // world metres -> model metres
     vec4 albedo_scale;    // rgb: scattering albedo; w: model metres -> world metres
-    vec4 material;        // x: extinction per unit density (1/m); y: noise type; zw unused
+    vec4 material;        // x: extinction per unit density (1/m); y: noise type; z: danger
+                          // class (WORLD_DANGER_*); w unused
     uvec4 model;          // x: index into the model list; yzw unused
 };
 BR_STATIC_ASSERT_SIZE(GpuWorldInstance, 112);
@@ -113,9 +136,14 @@ BR_INLINE float world_k_to_unorm(float k) {
 BR_INLINE float world_k_from_unorm(float u) {
     return WORLD_K_MIN * exp(u * log(WORLD_K_MAX / WORLD_K_MIN));
 }
-BR_INLINE float world_noise_to_unorm(uint type) { return float(type) / float(WORLD_NOISE_TYPES - 1u); }
-BR_INLINE uint world_noise_from_unorm(float a) {
-    return uint(clamp(a * float(WORLD_NOISE_TYPES - 1u) + 0.5f, 0.0f, float(WORLD_NOISE_TYPES - 1u)));
+// The material id of a noise type and a danger class, and back (the id's low and high part).
+BR_INLINE uint world_material_id(uint noise_type, uint danger) { return danger * WORLD_NOISE_TYPES + noise_type; }
+BR_INLINE uint world_material_noise(uint id) { return id % WORLD_NOISE_TYPES; }
+BR_INLINE uint world_material_danger(uint id) { return id / WORLD_NOISE_TYPES; }
+BR_INLINE float world_material_to_unorm(uint id) { return float(id) / float(WORLD_MATERIAL_IDS - 1u); }
+// The nearest id to a (filtered) alpha.
+BR_INLINE uint world_material_from_unorm(float a) {
+    return uint(clamp(a * float(WORLD_MATERIAL_IDS - 1u) + 0.5f, 0.0f, float(WORLD_MATERIAL_IDS - 1u)));
 }
 
 // What the world volume holds at a point.
@@ -125,6 +153,7 @@ struct WorldFogSample {
     float extinction;  // sigma_t (1/m) = density x k
     vec3 albedo;       // scattering albedo, sigma_s = albedo x sigma_t
     uint noise_type;   // detail noise channel
+    uint danger;       // the barrier's danger class (WORLD_DANGER_*)
 };
 
 BR_INLINE WorldFogSample world_no_fog(float distance) {
@@ -134,26 +163,43 @@ BR_INLINE WorldFogSample world_no_fog(float distance) {
     s.extinction = 0.0f;
     s.albedo = vec3(0.0f);
     s.noise_type = 0u;
+    s.danger = WORLD_DANGER_NONE;
     return s;
 }
 
 // The three layers' filtered values decoded: field = (distance u, density u, k u, unused),
-// material = (albedo rgb, noise a).
+// material = (albedo rgb, material id a).
 BR_INLINE WorldFogSample world_decode(vec4 field, vec4 material, float range) {
     WorldFogSample s;
     s.distance = fog_distance_from_unorm(field.x, range);
     s.density = field.y * WORLD_DENSITY_MAX;
     s.extinction = s.density * world_k_from_unorm(field.z);
     s.albedo = vec3(material);
-    s.noise_type = world_noise_from_unorm(material.w);
+    uint id = world_material_from_unorm(material.w);
+    s.noise_type = world_material_noise(id);
+    s.danger = world_material_danger(id);
     return s;
+}
+
+// What the barrier's seed reads of the fog at a point (shared/barrier_seed_body.h,
+// barrier_classification_at): x the density of harmful fog, that is of class dangerous *or*
+// deadly, y the density of deadly fog. Deadly fog is dangerous fog too (shared/barrier.h), and
+// x counts it so that the filtered classification stays right where dangerous fog meets
+// deadly fog: x does not dip between them, so no dangerous interface runs through harmful
+// fog. barrier_seed_class tests max(x, y) for dangerous, which is x here (x >= y), and y for
+// deadly; fog of class none is in neither.
+BR_INLINE vec2 world_barrier_classification(WorldFogSample s) {
+    return vec2(s.danger >= WORLD_DANGER_DANGEROUS ? s.density : 0.0f,
+                s.danger == WORLD_DANGER_DEADLY ? s.density : 0.0f);
 }
 
 // ---- The composite's combination of instances ---------------------------------------------
 // Distances by minimum (model metres x scale), densities added, the extinction per unit
-// density and the albedo weighted by density, the noise type of the densest contributor.
-// Where no instance has density the material of the nearest one (smallest distance) is kept,
-// so that filtering towards a fog's edge blends its own material, not an arbitrary one.
+// density and the albedo weighted by density, the noise type of the densest contributor, the
+// danger class the highest of those that give density (> 0): a texel holding any harmful fog
+// is harmful, so the barrier errs towards warning. Where no instance has density the
+// material of the nearest one (smallest distance), its danger class included, is kept, so
+// that filtering towards a fog's edge blends its own material, not an arbitrary one.
 struct WorldTexelAccum {
     float distance;     // m
     float density;      // summed
@@ -161,10 +207,12 @@ struct WorldTexelAccum {
     vec3 density_albedo;
     float densest;
     uint densest_noise;
+    uint danger;    // the highest class among the instances with density
     float nearest;  // the smallest distance so far, for the material where no density is
     float nearest_k;
     vec3 nearest_albedo;
     uint nearest_noise;
+    uint nearest_danger;
 };
 
 BR_INLINE WorldTexelAccum world_accum_begin(float range) {
@@ -175,10 +223,12 @@ BR_INLINE WorldTexelAccum world_accum_begin(float range) {
     a.density_albedo = vec3(0.0f);
     a.densest = 0.0f;
     a.densest_noise = 0u;
+    a.danger = WORLD_DANGER_NONE;
     a.nearest = 3.0e38f;
     a.nearest_k = WORLD_K_MIN;
     a.nearest_albedo = vec3(0.0f);
     a.nearest_noise = 0u;
+    a.nearest_danger = WORLD_DANGER_NONE;
     return a;
 }
 
@@ -188,6 +238,7 @@ BR_INLINE void world_accum_add(BR_INOUT(WorldTexelAccum) a, float model_distance
     float k = inst.material.x;
     vec3 albedo = vec3(inst.albedo_scale);
     uint noise = uint(inst.material.y);
+    uint danger = uint(inst.material.z);
     a.distance = min(a.distance, d);
     if (density > 0.0f) {
         a.density += density;
@@ -197,25 +248,28 @@ BR_INLINE void world_accum_add(BR_INOUT(WorldTexelAccum) a, float model_distance
             a.densest = density;
             a.densest_noise = noise;
         }
+        a.danger = max(a.danger, danger);
     }
     if (d < a.nearest) {
         a.nearest = d;
         a.nearest_k = k;
         a.nearest_albedo = albedo;
         a.nearest_noise = noise;
+        a.nearest_danger = danger;
     }
 }
 
 // The texel's values in [0,1] for the three layers: field = (distance u, density u, k u),
-// material = (albedo, noise a). The distance loses the filter margin (see above).
+// material = (albedo, material id a). The distance loses the filter margin (see above).
 BR_INLINE void world_accum_encode(WorldTexelAccum a, float range, float voxel, BR_OUT(vec3) field, BR_OUT(vec4) material) {
     float d = a.distance - WORLD_FILTER_MARGIN_VOXELS * voxel;
     bool dense = a.density > 0.0f;
     float k = dense ? a.density_k / a.density : a.nearest_k;
     vec3 albedo = dense ? a.density_albedo / a.density : a.nearest_albedo;
     uint noise = dense ? a.densest_noise : a.nearest_noise;
+    uint danger = dense ? a.danger : a.nearest_danger;
     field = vec3(fog_distance_to_unorm(d, range), min(a.density / WORLD_DENSITY_MAX, 1.0f), world_k_to_unorm(k));
-    material = vec4(clamp(albedo, vec3(0.0f), vec3(1.0f)), world_noise_to_unorm(noise));
+    material = vec4(clamp(albedo, vec3(0.0f), vec3(1.0f)), world_material_to_unorm(world_material_id(noise, danger)));
 }
 
 BR_NAMESPACE_END

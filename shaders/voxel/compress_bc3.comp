@@ -1,6 +1,6 @@
 #version 460
-// Runtime BC3 compression of an RGBA8 volume (the world volume's scatter albedo and detail
-// noise type): BC4-style alpha and a four-colour BC1 colour block, as brume::bc::encode_bc3.
+// Runtime BC3 compression of an RGBA8 volume (the world volume's scatter albedo and material
+// id: detail noise type and danger class): BC4-style alpha and a four-colour BC1 colour block, as brume::bc::encode_bc3.
 // The source is 8-bit: each channel is read back to its exact integer.
 #include "voxel/block_compress_common.glsl"
 

@@ -2,7 +2,8 @@
 // The world volume's tile composite (talk: "World Volume": "content updated on the GPU"):
 // every instance listed for a tile write, sampled from the model tile atlas through its
 // world -> model transform and combined (shared/world_volume.h: distances by minimum,
-// densities added, materials weighted by density), into an uncompressed staging volume
+// densities added, materials weighted by density, the danger class the highest among the
+// instances with density), into an uncompressed staging volume
 // that the runtime block compression then encodes into the three layers. Write w fills the
 // staging volume's z-slices 16 w .. 16 w + 15; one invocation is one world texel.
 #extension GL_GOOGLE_include_directive : require

@@ -17,7 +17,7 @@
 namespace brume::world {
 
 // One tile's texels before encoding (16^3, x fastest): field = (distance u, density u,
-// k u), material = (albedo, noise a), each in [0, 1] as the layers store them.
+// k u), material = (albedo, material id a), each in [0, 1] as the layers store them.
 struct CompositeTile {
     std::vector<glm::vec3> field;
     std::vector<glm::vec4> material;

@@ -40,6 +40,11 @@ gpu::Image staging_image(gpu::Context& context, const std::string& name, VkForma
     return gpu::Image::create(context, d);
 }
 
+// The material id's danger part is brume::DangerClass's value.
+static_assert(std::uint32_t(DangerClass::none) == shd::WORLD_DANGER_NONE &&
+              std::uint32_t(DangerClass::dangerous) == shd::WORLD_DANGER_DANGEROUS &&
+              std::uint32_t(DangerClass::deadly) == shd::WORLD_DANGER_DEADLY);
+
 bool finite(const glm::mat4& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -54,7 +59,7 @@ shd::GpuWorldInstance gpu_instance(const InstanceRecord& instance) {
     g.world_to_model = instance.world_to_model;
     g.albedo_scale = glm::vec4(instance.material.scattering_albedo, instance.scale);
     g.material = glm::vec4(instance.material.extinction_per_m, float(instance.material.noise_type),
-                           0.0f, 0.0f);
+                           float(instance.material.danger), 0.0f);
     g.model = glm::uvec4(instance.model, 0u, 0u, 0u);
     return g;
 }
@@ -78,6 +83,10 @@ void check_instance_record(const InstanceRecord& instance, const std::string& wh
     if (m.noise_type >= shd::WORLD_NOISE_TYPES)
         throw Error(fmt::format("{}.material.noise_type: {}: the detail noise has {} channels",
                                 where, m.noise_type, shd::WORLD_NOISE_TYPES));
+    if (std::uint32_t(m.danger) >= shd::WORLD_DANGER_CLASSES)
+        throw Error(fmt::format(
+            "{}.material.danger: {}: not a danger class (0 none, 1 dangerous, 2 deadly)", where,
+            std::uint32_t(m.danger)));
 }
 
 TileRange model_tiles_for_cell(const shd::GpuWorldVolume& world, glm::uvec3 cell,

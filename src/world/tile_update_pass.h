@@ -45,7 +45,8 @@ TileRange model_tiles_for_cell(const shd::GpuWorldVolume& world, glm::uvec3 cell
 // Throws brume::Error naming `where` and the field when the composite cannot use the
 // instance: a non-finite transform, a scale that is not finite and > 0, an albedo outside
 // [0, 1], an extinction per unit density outside the density layer's [1e-4, 4] /m, a noise
-// type beyond the detail noise's four channels.
+// type beyond the detail noise's four channels, a danger class that is not one (the
+// material layer's id holds three).
 void check_instance_record(const InstanceRecord& instance, const std::string& where);
 
 class TileUpdatePass {

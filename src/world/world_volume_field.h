@@ -26,7 +26,7 @@ struct WorldLayers {
     glm::uvec3 tiles{1u};             // atlas tiles per axis
     std::vector<float> distance;      // the distance layer's scalar, [0, 1]
     std::vector<glm::vec2> density;   // the density layer: (density u, k u)
-    std::vector<glm::vec4> material;  // the material layer: (albedo, noise a)
+    std::vector<glm::vec4> material;  // the material layer: (albedo, material id a)
 };
 
 // Decodes the layers from their blocks in the order a BC 3D image holds them (4x4x1 blocks,

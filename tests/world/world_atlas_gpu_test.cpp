@@ -277,6 +277,9 @@ TEST_F(WorldAtlasGpu, BadInputIsRefusedNamingItAndNothingIsRecorded) {
         r.material.noise_type = 4;
         expect_refused(with_instance(r), "instance 0.material.noise_type: 4");
         r = good;
+        r.material.danger = DangerClass(3);
+        expect_refused(with_instance(r), "instance 0.material.danger: 3: not a danger class");
+        r = good;
         r.model = 3;
         expect_refused(with_instance(r), "instance 0.model: model index 3 is not listed");
     }
