@@ -17,7 +17,7 @@ layout(set = 0, binding = 1) uniform sampler3D distance_layer;
 layout(set = 0, binding = 2) uniform sampler3D density_layer;
 layout(set = 0, binding = 3) uniform sampler3D material_layer;
 layout(std430, set = 0, binding = 4) readonly buffer Positions { vec4 positions[]; };
-// mode 0: (distance, density, extinction, noise type), (albedo, 0) per position;
+// mode 0: (distance, density, extinction, noise type), (albedo, danger class) per position;
 // mode 1: (optical depth, 0, 0, 0), 0 per ray
 layout(std430, set = 0, binding = 5) writeonly buffer Samples { vec4 samples[]; };
 
@@ -37,7 +37,7 @@ void main() {
     if (probe.x == 0u) {
         WorldFogSample s = world_volume_sample(world, positions[i].xyz);
         samples[2u * i] = vec4(s.distance, s.density, s.extinction, float(s.noise_type));
-        samples[2u * i + 1u] = vec4(s.albedo, 0.0f);
+        samples[2u * i + 1u] = vec4(s.albedo, float(s.danger));
         return;
     }
     vec3 a = positions[2u * i].xyz, b = positions[2u * i + 1u].xyz;

@@ -1,9 +1,11 @@
 // The world volume's GPU tile update (world/tile_update_pass.h) against its CPU twin
 // (world/tile_composite_cpu.h): five instances of four baked models, overlapping, rotated and
 // scaled, with different materials, composited into every cell of a small world; the
-// staging volume before compression, the compressed blocks, the decoded tiles, and the
-// seams between neighbouring tiles.
+// staging volume before compression, the compressed blocks, the decoded tiles, the seams
+// between neighbouring tiles, and the material id (noise type and danger class): the rule
+// for a texel's danger class and the id's precision after compression.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -58,6 +60,147 @@ std::size_t slab_at(std::uint32_t w, std::uint32_t x, std::uint32_t y, std::uint
     return ((std::size_t(w) * T + z) * T + y) * T + x;
 }
 
+std::uint32_t material_id(float alpha) {
+    return shd::world_material_from_unorm(alpha);
+}
+std::uint32_t danger_of(float alpha) {
+    return shd::world_material_danger(material_id(alpha));
+}
+
+// The danger classes a texel may hold (bit c: class c) when the two sides' model densities
+// differ by lavapipe's BC4 interpolants (up to 1.6 8-bit steps of each model's density
+// scale), and the one the rule gives for the CPU twin's own densities: the highest class
+// among the instances with density > 0, else the nearest instance's. An instance whose CPU
+// density lies in (0, that disagreement] may have none on the GPU; within 1e-3 m of the
+// nearest instance's distance (the staging's 2e-5 u is 6e-4 m), another may be the nearest.
+struct DangerRule {
+    std::uint32_t exact = 0;
+    std::uint32_t possible = 0;
+    std::uint32_t dense_classes = 0;  // bit c: an instance of class c gives density on both
+                                      // sides (above the disagreement)
+};
+
+std::vector<DangerRule> danger_rule(const shd::GpuWorldVolume& w, glm::uvec3 cell,
+                                    const Scene& scene) {
+    std::vector<DangerRule> out(shd::FOG_TILE_TEXEL_COUNT);
+    for (std::uint32_t z = 0; z < T; ++z)
+        for (std::uint32_t y = 0; y < T; ++y)
+            for (std::uint32_t x = 0; x < T; ++x) {
+                const glm::vec3 p =
+                    shd::world_texel_position(w, cell * shd::FOG_TILE_SPAN + glm::uvec3(x, y, z));
+                float density[8], distance[8];
+                std::uint32_t danger[8];
+                const std::size_t n = std::min<std::size_t>(scene.instances.size(), 8);
+                float nearest = 3e38f;
+                std::uint32_t nearest_class = 0;
+                for (std::size_t i = 0; i < n; ++i) {
+                    const InstanceRecord& r = scene.instances[i];
+                    const glm::vec3 q = glm::vec3(r.world_to_model * glm::vec4(p, 1.0f));
+                    const voxel::FogSample f = scene.models[r.model]->field->sample(glm::dvec3(q));
+                    density[i] = f.density;
+                    distance[i] = f.distance * r.scale;
+                    danger[i] = std::uint32_t(r.material.danger);
+                    if (distance[i] < nearest) {
+                        nearest = distance[i];
+                        nearest_class = danger[i];
+                    }
+                }
+                DangerRule& rule = out[(std::size_t(z) * T + y) * T + x];
+                std::uint32_t strict = 0, loose = 0;  // 1 + the highest class, 0: none
+                std::uint32_t ambiguous = 0;          // classes of the uncertain instances
+                for (std::size_t i = 0; i < n; ++i) {
+                    const InstanceRecord& r = scene.instances[i];
+                    const float disagreement =
+                        1.6f / 255.0f * float(scene.models[r.model]->file->header().density_scale);
+                    if (density[i] > 0.0f) loose = std::max(loose, danger[i] + 1);
+                    if (density[i] > disagreement) {
+                        strict = std::max(strict, danger[i] + 1);
+                        rule.dense_classes |= 1u << danger[i];
+                    } else if (density[i] > 0.0f)
+                        ambiguous |= 1u << danger[i];
+                }
+                rule.exact = loose > 0 ? loose - 1 : nearest_class;
+                if (strict > 0) {
+                    rule.possible = 1u << (strict - 1);
+                    rule.possible |= ambiguous & ~((2u << (strict - 1)) - 1u);  // higher ones
+                } else {
+                    rule.possible = ambiguous;
+                    for (std::size_t i = 0; i < n; ++i)
+                        if (distance[i] <= nearest + 1e-3f) rule.possible |= 1u << danger[i];
+                }
+            }
+    return out;
+}
+
+// The material ids after compression against the staging's (the GPU's, which the
+// compression encodes), by 4x4 block: blocks of at most two ids, blocks of 3+ ids spanning
+// at most 6, and the rest.
+struct IdDecoding {
+    std::size_t texels = 0;
+    std::size_t blocks[3] = {0, 0, 0};
+    std::size_t misdecoded[3] = {0, 0, 0};
+    std::size_t danger_misdecoded = 0;
+    std::uint32_t worst_offset = 0;  // ids
+};
+
+IdDecoding decode_ids(const std::vector<glm::vec4>& staging, const world::WorldLayers& layers,
+                      const std::vector<world::TileWrite>& writes, glm::uvec3 tiles) {
+    const glm::uvec3 size = tiles * T;
+    IdDecoding out;
+    for (std::uint32_t wi = 0; wi < writes.size(); ++wi) {
+        const glm::uvec3 origin = shd::world_atlas_tile(writes[wi].atlas_tile, tiles) * T;
+        for (std::uint32_t z = 0; z < T; ++z)
+            for (std::uint32_t by = 0; by < 4; ++by)
+                for (std::uint32_t bx = 0; bx < 4; ++bx) {
+                    std::uint32_t staged[16], decoded[16], lo = 99, hi = 0, seen = 0;
+                    for (int i = 0; i < 16; ++i) {
+                        const std::uint32_t x = bx * 4 + std::uint32_t(i % 4),
+                                            y = by * 4 + std::uint32_t(i / 4);
+                        staged[i] = material_id(staging[slab_at(wi, x, y, z)].w);
+                        const std::size_t at =
+                            (std::size_t(origin.z + z) * size.y + origin.y + y) * size.x +
+                            origin.x + x;
+                        decoded[i] = material_id(layers.material[at].w);
+                        lo = std::min(lo, staged[i]);
+                        hi = std::max(hi, staged[i]);
+                        seen |= 1u << staged[i];
+                    }
+                    const int kind = std::popcount(seen) <= 2 ? 0 : hi - lo <= 6 ? 1 : 2;
+                    ++out.blocks[kind];
+                    for (int i = 0; i < 16; ++i) {
+                        ++out.texels;
+                        const std::uint32_t offset = staged[i] > decoded[i]
+                                                         ? staged[i] - decoded[i]
+                                                         : decoded[i] - staged[i];
+                        out.worst_offset = std::max(out.worst_offset, offset);
+                        out.misdecoded[kind] += offset != 0;
+                        out.danger_misdecoded += shd::world_material_danger(staged[i]) !=
+                                                 shd::world_material_danger(decoded[i]);
+                    }
+                }
+    }
+    return out;
+}
+
+// Thresholds (shared/world_volume.h, "Precision"): blocks of at most two ids exact (the
+// BC4 search's endpoints are the two levels, no interpolant needed); elsewhere at most one id
+// off (the eight levels lie at most 11 / 14 of an id from any id the block holds, when the
+// endpoints are its extremes).
+void expect_id_precision(const IdDecoding& d) {
+    EXPECT_EQ(d.misdecoded[0], 0u);
+    EXPECT_LE(d.worst_offset, 1u);
+}
+
+void print(const char* what, const IdDecoding& d) {
+    std::printf(
+        "%s: material ids misdecoded %zu of %zu texels (danger class %zu), worst by %u id; "
+        "blocks of <= 2 ids %zu (misdecoded texels %zu), of 3+ ids spanning <= 6 %zu (%zu), "
+        "spanning 7+ %zu (%zu)\n",
+        what, d.misdecoded[0] + d.misdecoded[1] + d.misdecoded[2], d.texels, d.danger_misdecoded,
+        d.worst_offset, d.blocks[0], d.misdecoded[0], d.blocks[1], d.misdecoded[1], d.blocks[2],
+        d.misdecoded[2]);
+}
+
 TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
     test::WorldRig rig(ctx(), test::test_world_settings());
     Scene scene(rig.atlas.settings());
@@ -78,21 +221,30 @@ TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
     //     weights differ by it: k u by at most its relative size over the log range, the
     //     albedo by as much (its values lie in [0, 1]), plus rgba8's 1/510 and rg16f's 2^-11;
     //     the noise type exactly unless the two densest contributors are within it.
+    //   danger class, every texel: the CPU twin's is the rule's for its own densities
+    //     (exact), the GPU's one the rule allows within that disagreement (danger_rule).
     float scale_sum = 0.0f;
     for (const InstanceRecord& r : scene.instances)
         scale_sum += float(scene.models[r.model]->file->header().density_scale);
     const float density_tol = 1.6f / 255.0f * scale_sum / shd::WORLD_DENSITY_MAX + 1e-3f;
     double worst_distance = 0, worst_density = 0, worst_k = 0, worst_albedo = 0;
     std::size_t compared_material = 0, noise_mismatch = 0;
+    std::size_t cpu_rule_breaks = 0, gpu_rule_breaks = 0, danger_differs = 0, texels = 0;
     const auto& w = rig.atlas.constants();
     for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi) {
         const world::CompositeTile cpu = scene.cpu(w, scene.update.writes[wi].cell);
+        const std::vector<DangerRule> rule = danger_rule(w, scene.update.writes[wi].cell, scene);
         for (std::uint32_t z = 0; z < T; ++z)
             for (std::uint32_t y = 0; y < T; ++y)
                 for (std::uint32_t x = 0; x < T; ++x) {
                     const std::size_t c = (std::size_t(z) * T + y) * T + x;
                     const glm::vec3 g = field[slab_at(wi, x, y, z)];
                     const glm::vec4 gm = material[slab_at(wi, x, y, z)];
+                    const std::uint32_t gd = danger_of(gm.w), cd = danger_of(cpu.material[c].w);
+                    ++texels;
+                    cpu_rule_breaks += cd != rule[c].exact;
+                    gpu_rule_breaks += (rule[c].possible >> gd & 1u) == 0;
+                    danger_differs += gd != cd;
                     worst_distance =
                         std::max(worst_distance, double(std::abs(g.x - cpu.field[c].x)));
                     worst_density = std::max(worst_density, double(std::abs(g.y - cpu.field[c].y)));
@@ -103,7 +255,8 @@ TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
                     for (int ch = 0; ch < 3; ++ch)
                         worst_albedo =
                             std::max(worst_albedo, double(std::abs(gm[ch] - cpu.material[c][ch])));
-                    noise_mismatch += std::abs(gm.w - cpu.material[c].w) > 1.0f / 255.0f;
+                    noise_mismatch += shd::world_material_noise(material_id(gm.w)) !=
+                                      shd::world_material_noise(material_id(cpu.material[c].w));
                 }
     }
     std::printf(
@@ -111,6 +264,10 @@ TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
         "over %zu texels with density, noise mismatches %zu\n",
         worst_distance, worst_density, density_tol, worst_k, worst_albedo, compared_material,
         noise_mismatch);
+    std::printf(
+        "danger class of %zu texels: CPU against the rule %zu differ, GPU outside what the "
+        "rule allows %zu, GPU against CPU %zu differ\n",
+        texels, cpu_rule_breaks, gpu_rule_breaks, danger_differs);
     EXPECT_LE(worst_distance, 2e-5);
     EXPECT_LE(worst_density, density_tol);
     // Where the density is at least 20 disagreements, the weights are within 1/20 relative:
@@ -119,13 +276,16 @@ TEST_F(TileCompositeGpu, StagingMatchesTheCpuComposite) {
     EXPECT_LE(worst_albedo, 0.05 + 1.0 / 510);
     EXPECT_GT(compared_material, 1000u);  // the comparison saw the fog
     EXPECT_LE(noise_mismatch, compared_material / 100);
+    EXPECT_EQ(cpu_rule_breaks, 0u);
+    EXPECT_EQ(gpu_rule_breaks, 0u);
 }
 
 TEST_F(TileCompositeGpu, BlocksAreTheCpuEncodersOfTheStaging) {
     // Threshold: bit-exact. The GPU encoders run the CPU encoders' search
     // (shared/block_compression.h) and are bit-identical to them on lavapipe
     // (tests/compress); this checks the pass feeds them the staging volume and copies every
-    // write's blocks into its own slot of each layer.
+    // write's blocks into its own slot of each layer. Except where lavapipe's division breaks
+    // the BC4 search's ties otherwise (BC5, BC3's alpha): then as good, within 1%.
     if (ctx().info().name.find("llvmpipe") == std::string::npos)
         GTEST_SKIP() << "bit-exactness is measured on lavapipe only";
     test::WorldRig rig(ctx(), test::test_world_settings());
@@ -139,7 +299,7 @@ TEST_F(TileCompositeGpu, BlocksAreTheCpuEncodersOfTheStaging) {
     const auto bc3 = rig.read_blocks(rig.atlas.material_layer(), 16);
     const glm::uvec3 tiles = rig.atlas.atlas_tiles();
     const std::uint32_t bw = tiles.x * T / 4, bh = tiles.y * T / 4;
-    std::size_t mismatches = 0, bc5_differing = 0;
+    std::size_t mismatches = 0, bc5_differing = 0, bc3_alpha_differing = 0;
     for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi) {
         const glm::uvec3 origin =
             shd::world_atlas_tile(scene.update.writes[wi].atlas_tile, tiles) * T;
@@ -188,6 +348,30 @@ TEST_F(TileCompositeGpu, BlocksAreTheCpuEncodersOfTheStaging) {
                             << "write " << wi << " block (" << bx << ", " << by << ", " << z << ")";
                         continue;
                     }
+                    if (!same3 && same1 && same5 &&
+                        std::memcmp(e3.data() + 8, bc3.data() + k * 16 + 8, 8) == 0) {
+                        // The same for BC3's alpha, which is BC4's search: the material id's
+                        // levels (multiples of 255 / 11) make ties between an exact eight-value
+                        // fit and an exact six-value one (0 and 93: (93, 0) or (92, 93)) that
+                        // lavapipe's division breaks the other way. Accepted when the alpha
+                        // the sampler returns (8-bit interpolants) is as close to the staging,
+                        // in squared error within 1% of the CPU block's.
+                        bc::Block16 g3;
+                        std::memcpy(g3.data(), bc3.data() + k * 16, 16);
+                        std::uint8_t cpu_rgba[64], gpu_rgba[64];
+                        bc::decode_bc3(e3, cpu_rgba);
+                        bc::decode_bc3(g3, gpu_rgba);
+                        double ce = 0, ge = 0;
+                        for (int i = 0; i < 16; ++i) {
+                            const double a = rgba[4 * i + 3];
+                            ce += (cpu_rgba[4 * i + 3] - a) * (cpu_rgba[4 * i + 3] - a);
+                            ge += (gpu_rgba[4 * i + 3] - a) * (gpu_rgba[4 * i + 3] - a);
+                        }
+                        ++bc3_alpha_differing;
+                        EXPECT_LE(ge, 1.01 * ce)
+                            << "write " << wi << " block (" << bx << ", " << by << ", " << z << ")";
+                        continue;
+                    }
                     if (!(same1 && same5 && same3) && mismatches++ < 5)
                         ADD_FAILURE() << "write " << wi << " block (" << bx << ", " << by << ", "
                                       << z << ") differs from the CPU encoders': bc1 " << same1
@@ -195,9 +379,10 @@ TEST_F(TileCompositeGpu, BlocksAreTheCpuEncodersOfTheStaging) {
                 }
     }
     std::printf(
-        "blocks: %zu differ from the CPU encoders' (BC1, BC3, or BC5 outside 1%% of "
-        "its error), %zu BC5 blocks differ within it, of %zu\n",
-        mismatches, bc5_differing, scene.update.writes.size() * 256);
+        "blocks: %zu differ from the CPU encoders' (BC1, BC3's colour, or BC5 or BC3's "
+        "alpha outside 1%% of its error), %zu BC5 blocks and %zu BC3 alpha blocks differ "
+        "within it, of %zu\n",
+        mismatches, bc5_differing, bc3_alpha_differing, scene.update.writes.size() * 256);
     EXPECT_EQ(mismatches, 0u);
     EXPECT_LE(bc5_differing, scene.update.writes.size() * 256 / 100);  // rare: under 1%
 }
@@ -292,6 +477,85 @@ TEST_F(TileCompositeGpu, DecodedTilesAreTheCpuCompositeWithinTheEncodingError) {
             << names[l];
     }
     EXPECT_LE(overshoot, 2e-5);
+
+    // The material ids after compression against the staging the compression encoded.
+    std::vector<glm::vec3> staging_field;
+    std::vector<glm::vec4> staging_material;
+    read_staging(rig, staging_field, staging_material);
+    const IdDecoding ids = decode_ids(staging_material, layers, scene.update.writes, tiles);
+    print("mixed materials", ids);
+    expect_id_precision(ids);
+}
+
+TEST_F(TileCompositeGpu, ATexelsDangerIsTheHighestClassWithDensity) {
+    // Three soft spheres, one of each danger class (material ids 1, 7 and 8: none with noise
+    // 1, dangerous with noise 3, deadly with noise 0), overlapping pairwise and all three
+    // in the middle.
+    test::WorldRig rig(ctx(), test::test_world_settings());
+    Scene scene(rig.atlas.settings());
+    const glm::quat none(1, 0, 0, 0);
+    scene.instances = {
+        test::place(0, {-20.0f, 0.0f, 0.0f}, none, 1.0f,
+                    test::material({0.9f, 0.8f, 0.7f}, 0.05f, 1, DangerClass::none)),
+        test::place(0, {15.0f, 5.0f, -10.0f}, none, 1.0f,
+                    test::material({0.5f, 0.5f, 0.9f}, 0.2f, 3, DangerClass::dangerous)),
+        test::place(0, {0.0f, -5.0f, 25.0f}, none, 1.0f,
+                    test::material({0.9f, 0.4f, 0.3f}, 1.0f, 0, DangerClass::deadly)),
+    };
+    scene.update.instances = scene.instances;
+    for (world::TileWrite& tw : scene.update.writes) tw.instances = {0, 1, 2};
+    rig.record(scene.update);
+    std::vector<glm::vec3> field;
+    std::vector<glm::vec4> material;
+    read_staging(rig, field, material);
+
+    // The staging volume, exactly: the CPU twin's class is the rule's for its own densities
+    // and the GPU's is one the rule allows for densities within lavapipe's BC4 disagreement
+    // (danger_rule); where all three classes give density, deadly.
+    const auto& w = rig.atlas.constants();
+    std::size_t cpu_rule_breaks = 0, gpu_rule_breaks = 0, gpu_not_exact = 0, cpu_differs = 0;
+    std::size_t by_class[3] = {0, 0, 0}, overlapping = 0, all_three = 0, all_three_not_deadly = 0;
+    for (std::uint32_t wi = 0; wi < scene.update.writes.size(); ++wi) {
+        const world::CompositeTile cpu = scene.cpu(w, scene.update.writes[wi].cell);
+        const std::vector<DangerRule> rule = danger_rule(w, scene.update.writes[wi].cell, scene);
+        for (std::uint32_t z = 0; z < T; ++z)
+            for (std::uint32_t y = 0; y < T; ++y)
+                for (std::uint32_t x = 0; x < T; ++x) {
+                    const std::size_t c = (std::size_t(z) * T + y) * T + x;
+                    const glm::vec4 gm = material[slab_at(wi, x, y, z)];
+                    const std::uint32_t gd = danger_of(gm.w), cd = danger_of(cpu.material[c].w);
+                    cpu_rule_breaks += cd != rule[c].exact;
+                    gpu_rule_breaks += (rule[c].possible >> gd & 1u) == 0;
+                    gpu_not_exact += gd != rule[c].exact;
+                    cpu_differs += material_id(gm.w) != material_id(cpu.material[c].w);
+                    if (rule[c].dense_classes != 0) ++by_class[gd];
+                    overlapping += std::popcount(rule[c].dense_classes) >= 2;
+                    if (rule[c].dense_classes == 7u) {
+                        ++all_three;
+                        all_three_not_deadly += gd != shd::WORLD_DANGER_DEADLY;
+                    }
+                }
+    }
+    std::printf(
+        "danger rule: texels with fog none %zu, dangerous %zu, deadly %zu; %zu with two or "
+        "more classes of density, %zu with all three (%zu not deadly); CPU against the rule "
+        "%zu, GPU outside what it allows %zu, GPU not the CPU-density rule's %zu; GPU "
+        "against CPU material id %zu differ\n",
+        by_class[0], by_class[1], by_class[2], overlapping, all_three, all_three_not_deadly,
+        cpu_rule_breaks, gpu_rule_breaks, gpu_not_exact, cpu_differs);
+    // The scene has what the test is about: fog of every class, and overlaps.
+    for (std::size_t n : by_class) EXPECT_GT(n, 1000u);
+    EXPECT_GT(overlapping, 1000u);
+    EXPECT_GT(all_three, 100u);
+    EXPECT_EQ(all_three_not_deadly, 0u);
+    EXPECT_EQ(cpu_rule_breaks, 0u);
+    EXPECT_EQ(gpu_rule_breaks, 0u);
+
+    // After compression: within the id's stated precision.
+    const IdDecoding ids =
+        decode_ids(material, rig.read_layers(), scene.update.writes, rig.atlas.atlas_tiles());
+    print("three danger classes", ids);
+    expect_id_precision(ids);
 }
 
 TEST_F(TileCompositeGpu, TileBordersAreSeamless) {

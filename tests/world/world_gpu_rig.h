@@ -89,11 +89,13 @@ inline InstanceRecord place(std::uint32_t model, glm::vec3 position, glm::quat r
     return r;
 }
 
-inline FogMaterial material(glm::vec3 albedo, float extinction, std::uint32_t noise) {
+inline FogMaterial material(glm::vec3 albedo, float extinction, std::uint32_t noise,
+                            DangerClass danger = DangerClass::none) {
     FogMaterial m;
     m.scattering_albedo = albedo;
     m.extinction_per_m = extinction;
     m.noise_type = noise;
+    m.danger = danger;
     return m;
 }
 
@@ -174,8 +176,8 @@ inline std::vector<ModelTileLoad> load_all(const std::vector<const TestModel*>& 
 }
 
 // Five instances of four models (their tiles compressed, uniform and empty), overlapping,
-// rotated and scaled, with different materials,
-// in every cell of the test world.
+// rotated and scaled, with different materials (noise types and danger classes: material
+// ids 0, 6, 11, 1 and 4), in every cell of the test world.
 struct CompositeScene {
     TestModel sphere = bake_test_model(soft_sphere_recipe(30.0), 4.0, "sphere");
     TestModel box = bake_test_model(carved_box_recipe(), 4.0, "box");
@@ -188,13 +190,13 @@ struct CompositeScene {
               material({0.9f, 0.8f, 0.7f}, 0.05f, 0)),
         place(1, {20.0f, 5.0f, -10.0f},
               glm::angleAxis(0.52f, glm::vec3(0, 1, 0)) * glm::angleAxis(0.26f, glm::vec3(1, 0, 0)),
-              1.5f, material({0.3f, 0.5f, 0.9f}, 0.5f, 2)),
+              1.5f, material({0.3f, 0.5f, 0.9f}, 0.5f, 2, DangerClass::dangerous)),
         place(0, {40.0f, -20.0f, 30.0f}, glm::angleAxis(1.1f, glm::normalize(glm::vec3(1, 1, 0))),
-              0.7f, material({1.0f, 1.0f, 1.0f}, 0.002f, 3)),
+              0.7f, material({1.0f, 1.0f, 1.0f}, 0.002f, 3, DangerClass::deadly)),
         place(2, {70.0f, 10.0f, 40.0f}, glm::angleAxis(0.4f, glm::vec3(0, 0, 1)), 0.6f,
               material({0.6f, 0.6f, 0.4f}, 0.01f, 1)),
         place(3, {-20.0f, 20.0f, -40.0f}, glm::angleAxis(0.8f, glm::vec3(0, 1, 0)), 0.5f,
-              material({0.95f, 0.9f, 0.95f}, 0.1f, 0)),
+              material({0.95f, 0.9f, 0.95f}, 0.1f, 0, DangerClass::dangerous)),
     };
     std::vector<std::uint16_t> indirection;
     WorldFrameUpdate update;

@@ -110,7 +110,7 @@ TEST_F(WorldSampling, GlslAndCppSampleTheSameField) {
     const float blend_rounding = 1.0f / 255.0f;
     double worst[4] = {0, 0, 0, 0};  // excess over the tolerance: distance, density, k, albedo
     double largest[4] = {0, 0, 0, 0};
-    std::size_t filtered = 0, noise_mismatch = 0, closed_form = 0;
+    std::size_t filtered = 0, noise_mismatch = 0, danger_mismatch = 0, closed_form = 0;
     for (std::size_t i = 0; i < positions.size(); ++i) {
         WorldVolumeField::Footprint fp;
         const shd::WorldFogSample c = world.field->sample(glm::vec3(positions[i]), fp);
@@ -120,6 +120,7 @@ TEST_F(WorldSampling, GlslAndCppSampleTheSameField) {
             EXPECT_NEAR(g.x, c.distance, 1e-4) << "position " << i;
             EXPECT_EQ(g.y, 0.0f);
             EXPECT_EQ(g.z, 0.0f);
+            EXPECT_EQ(ga.w, 0.0f);  // no fog: no danger
             continue;
         }
         ++filtered;
@@ -141,20 +142,23 @@ TEST_F(WorldSampling, GlslAndCppSampleTheSameField) {
             worst[k] = std::max(worst[k], e[k] - tol[k]);
             largest[k] = std::max(largest[k], e[k]);
         }
-        // The noise type rounds the filtered alpha: only where it falls within the filter's
-        // tolerance of a half step between two types may the sides round differently.
+        // The material id rounds the filtered alpha: only where it falls within the filter's
+        // tolerance of a half step between two ids may the sides round differently, and
+        // then the danger class only where those ids are two classes' (every fourth step).
         noise_mismatch += std::uint32_t(g.w) != c.noise_type;
+        danger_mismatch += std::uint32_t(ga.w) != c.danger;
     }
     std::printf(
         "%zu filtered samples, %zu closed-form; largest differences (u): distance %.3g, "
-        "density %.3g, k %.3g, albedo %.3g; noise type mismatches %zu (sub-texel bits "
-        "%u)\n",
+        "density %.3g, k %.3g, albedo %.3g; noise type mismatches %zu, danger class %zu "
+        "(sub-texel bits %u)\n",
         filtered, closed_form, largest[0], largest[1], largest[2], largest[3], noise_mismatch,
-        sub_texel_bits());
+        danger_mismatch, sub_texel_bits());
     EXPECT_GT(filtered, 3000u);
     EXPECT_GT(closed_form, 500u);
     for (int k = 0; k < 4; ++k) EXPECT_LE(worst[k], 0.0) << "channel " << k;
     EXPECT_LE(noise_mismatch, filtered / 200);
+    EXPECT_LE(danger_mismatch, noise_mismatch);  // a danger mismatch is an id mismatch
 }
 
 TEST_F(WorldSampling, EmptyCellsAndOutsideHoldNoFogAndALowerBoundDistance) {
