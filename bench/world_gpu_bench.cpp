@@ -52,7 +52,7 @@ Model bake_model() {
 }
 
 world::InstanceRecord instance(glm::vec3 position, float angle, float scale, float extinction,
-                               std::uint32_t noise) {
+                               std::uint32_t noise, DangerClass danger) {
     world::InstanceRecord r;
     const glm::mat4 world_from_model =
         glm::translate(glm::mat4(1.0f), position) *
@@ -63,6 +63,7 @@ world::InstanceRecord instance(glm::vec3 position, float angle, float scale, flo
     r.material.scattering_albedo = glm::vec3(0.8f, 0.85f, 0.9f);
     r.material.extinction_per_m = extinction;
     r.material.noise_type = noise;
+    r.material.danger = danger;
     return r;
 }
 
@@ -93,11 +94,12 @@ int main(int argc, char** argv) {
         const Model model = bake_model();
         const std::vector<world::ModelRecord> models{
             {0, &model.file->header(), &model.file->tiles()}};
-        // Three overlapping instances around the world's centre, rotated and scaled.
+        // Three overlapping instances around the world's centre, rotated and scaled, one of
+        // each danger class.
         const std::vector<world::InstanceRecord> instances{
-            instance({0.0f, 200.0f, 0.0f}, 0.0f, 1.0f, 0.02f, 0),
-            instance({250.0f, 300.0f, 100.0f}, 0.7f, 1.4f, 0.2f, 1),
-            instance({-200.0f, 250.0f, -150.0f}, 1.9f, 0.8f, 0.005f, 2)};
+            instance({0.0f, 200.0f, 0.0f}, 0.0f, 1.0f, 0.02f, 0, DangerClass::none),
+            instance({250.0f, 300.0f, 100.0f}, 0.7f, 1.4f, 0.2f, 1, DangerClass::dangerous),
+            instance({-200.0f, 250.0f, -150.0f}, 1.9f, 0.8f, 0.005f, 2, DangerClass::deadly)};
         world::WorldFrameUpdate update;
         update.models = models;
         update.instances = instances;

@@ -91,8 +91,8 @@ WorldAtlas::WorldAtlas(gpu::Context& context, core::FrameRing& ring,
     distance_ = layer_image(context, "world distance (BC1)", VK_FORMAT_BC1_RGBA_UNORM_BLOCK, tiles);
     density_ = layer_image(context, "world density and extinction (BC5)", VK_FORMAT_BC5_UNORM_BLOCK,
                            tiles);
-    material_ =
-        layer_image(context, "world albedo and noise (BC3)", VK_FORMAT_BC3_UNORM_BLOCK, tiles);
+    material_ = layer_image(context, "world albedo and material id (BC3)",
+                            VK_FORMAT_BC3_UNORM_BLOCK, tiles);
     model_distance_ = layer_image(context, "fog model atlas distance (BC1)",
                                   VK_FORMAT_BC1_RGBA_UNORM_BLOCK, model_tiles_per_axis_);
     model_density_ = layer_image(context, "fog model atlas density (BC4)",

@@ -3,7 +3,8 @@
 //     flag), uploaded through the frames-in-flight ring when the CPU side changed it;
 //   - the world tile atlas: a 3D arrangement of 16^3 tiles (settings.atlas_tiles slots) in
 //     the talk's three block-compressed layers: BC1 distance (scalar encoding), BC5 density
-//     and extinction, BC3 scatter albedo and noise type (encodings: shared/world_volume.h);
+//     and extinction, BC3 scatter albedo and a material id (noise type and danger class;
+//     encodings: shared/world_volume.h);
 //   - the fog model tile atlas: the runtime cache of the model tiles the instances need
 //     (BC1 distance, BC4 density), slots assigned as ModelTileLoads arrive, the least
 //     recently used slot reused when the atlas is full, and per-model tile tables (each

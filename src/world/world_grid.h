@@ -23,10 +23,10 @@
 //   lattice covers the whole cell with uniform model tiles of one (density, distance), and
 //   every other instance touching it reads only empty tiles there, whose distance (at least
 //   its range) does not go below that one. Then distance (the model's times the scale),
-//   density and extinction (the density times the material's) and albedo and noise type
-//   (the material's) are constant, and the key of the shared slot is those inputs exactly
-//   (density, world distance, the whole material), so equal keys are equal tiles whatever the
-//   GPU's encoding. Two instances overlapping in uniform tiles are composited, not shared.
+//   density and extinction (the density times the material's) and albedo, noise type and
+//   danger class (the material's) are constant, and the key of the shared slot is those inputs
+//   exactly (density, world distance, the whole material), so equal keys are equal tiles whatever
+//   the GPU's encoding. Two instances overlapping in uniform tiles are composited, not shared.
 // - composited: anything else: a tile of its own, written by the GPU composite.
 //
 // A full atlas: a cell that needs a slot takes the one of the allocated cell farthest from
