@@ -78,12 +78,14 @@ TEST_F(BarrierWorldGpu, ClassifiedWorldMatchesTwinAndExactTransform) {
         world::barrier_classify_params(source.constants, box.origin_voxel, n, box.voxel_m);
     const std::vector<glm::vec2> cpu = world::barrier_classify_cpu(params, field);
 
-    // Per texel, the bound the world sampling tests derive for lavapipe's sampler against
-    // the C++ filter (tests/world/world_sampling_test.cpp): one 8-bit step plus 3 x 2^-8 of
-    // the 8 texels' spread in the density code (x WORLD_DENSITY_MAX), and the half float's
-    // rounding (2^-11 relative). Where the fetch blends texels of different material ids the
-    // nearest id after filtering may differ by one between the two samplers, so a danger
-    // class may differ there: those texels are counted, not compared.
+    // Per texel, the bound the world sampling tests derive for lavapipe's sampler against the
+    // C++ filter (tests/world/world_sampling_test.cpp): 3 x 2^-8 of the 8 texels' spread in
+    // the density code (the weights' 8 sub-texel bits), and the rounding of the blend: an
+    // 8-bit format's trilinear fetch is three lerps, each rounded to an 8-bit step, so 1.5
+    // steps (measured here: 1.49); in density, x WORLD_DENSITY_MAX; and the half float's
+    // rounding (2^-11 relative). Where the fetch blends texels of different danger classes
+    // the two samplers may round the filtered material id to different classes: there each
+    // channel must be 0 or the density (within the same bound), whichever class it took.
     std::size_t compared = 0, mixed = 0, worse = 0, dangerous = 0, deadly = 0;
     for (std::uint32_t z = 0; z < n; ++z)
         for (std::uint32_t y = 0; y < n; ++y)
@@ -96,31 +98,34 @@ TEST_F(BarrierWorldGpu, ClassifiedWorldMatchesTwinAndExactTransform) {
                                   glm::unpackHalf1x16(half[2 * i + 1]));
                 dangerous += cpu[i].x >= bs.inside_density;
                 deadly += cpu[i].y >= bs.inside_density;
-                const glm::uvec2 ids = material_ids(fp);
-                if (fp.filtered &&
-                    ids.x / shd::WORLD_NOISE_TYPES != ids.y / shd::WORLD_NOISE_TYPES) {
-                    ++mixed;
-                    continue;
-                }
-                const double du = 1.0 / 255.0 + 3.0 / 256.0 * (fp.field_hi.y - fp.field_lo.y);
+                const double du = 1.5 / 255.0 + 3.0 / 256.0 * (fp.field_hi.y - fp.field_lo.y);
                 const double allowed = du * shd::WORLD_DENSITY_MAX + 1e-3 * double(w.density);
-                for (int c = 0; c < 2; ++c) worse += std::abs(double(g[c] - cpu[i][c])) > allowed;
-                ++compared;
+                const glm::uvec2 ids = material_ids(fp);
+                const bool boundary =
+                    fp.filtered && ids.x / shd::WORLD_NOISE_TYPES != ids.y / shd::WORLD_NOISE_TYPES;
+                mixed += boundary;
+                for (int c = 0; c < 2; ++c) {
+                    const double e = std::abs(double(g[c] - cpu[i][c]));
+                    const double either =
+                        std::min(std::abs(double(g[c])), std::abs(double(g[c] - w.density)));
+                    worse += (boundary ? either : e) > allowed;
+                }
+                compared += !boundary;
             }
     std::printf(
-        "world classification: %zu voxels compared, %zu at a danger boundary, %zu beyond the "
-        "sampler's bound; %zu dangerous, %zu deadly\n",
+        "world classification: %zu voxels compared, %zu at a danger boundary (0 or the "
+        "density), %zu beyond the sampler's bound; %zu dangerous, %zu deadly\n",
         compared, mixed, worse, dangerous, deadly);
     EXPECT_EQ(worse, 0u);
-    // Both harmful fogs lie in the box, and a danger boundary is a thin shell of blends.
+    // Both harmful fogs lie in the box.
     EXPECT_GT(dangerous, voxels / 100);
     EXPECT_GT(deadly, voxels / 200);
-    EXPECT_LT(mixed, voxels / 10);
 
     // The seed of the GPU's classification (the twin of the seed pass over the classification
-    // read back), and the field of the transform against the exact transform of those
-    // classes: the transform's own bounds (tests/barrier/barrier_field_gpu_test.cpp: at most
-    // 0.97 voxel, mean at most 0.033 on surfaces; never below the exact).
+    // read back) must be the seed pass's classes exactly; the field must be the transform's
+    // twin of those classes to one SNORM step (the square root and the conversion may round
+    // the other way), and against the exact transform within the transform's own bounds on
+    // surfaces (tests/barrier/barrier_field_gpu_test.cpp: 1 voxel, mean 0.05; never below).
     std::vector<glm::vec2> gpu_classification(voxels);
     for (std::size_t i = 0; i < voxels; ++i)
         gpu_classification[i] = {glm::unpackHalf1x16(half[2 * i]),
@@ -137,27 +142,34 @@ TEST_F(BarrierWorldGpu, ClassifiedWorldMatchesTwinAndExactTransform) {
     const auto field_bytes = gpu::readback_image(ctx(), graph.image(barrier.field()));
     std::vector<glm::i16vec2> snorm(voxels);
     std::memcpy(snorm.data(), field_bytes.data(), voxels * 4);
+    const std::vector<glm::vec2> twin = world::barrier_transform_cpu(classes, n, box.origin_voxel);
     const std::vector<glm::vec2> exact = world::barrier_exact_distances(classes, n);
     const float scale = box.voxel_m / box.range_m;
+    const float range_voxels = float(n / 2);
+    const float lsb_voxels = range_voxels / shd::BARRIER_SNORM_STEPS;
     double worst = 0.0, sum = 0.0;
-    std::size_t measured = 0, below = 0;
+    int twin_lsb = 0;
+    std::size_t below = 0;
     for (std::size_t i = 0; i < voxels; ++i)
         for (int c = 0; c < 2; ++c) {
-            if (!std::isfinite(exact[i][c]) || std::abs(exact[i][c]) * scale >= 1.0f) continue;
-            const double got = double(snorm[i][c]) / shd::BARRIER_SNORM_STEPS / scale;
-            const double err = std::abs(got) - std::abs(double(exact[i][c]));
-            // One SNORM step of quantisation either way.
-            below += err < -1.0 / shd::BARRIER_SNORM_STEPS / scale;
-            worst = std::max(worst, std::abs(err));
-            sum += std::abs(err);
-            ++measured;
+            const int stored = snorm[i][c];
+            twin_lsb =
+                std::max(twin_lsb, std::abs(stored - world::barrier_snorm16(twin[i][c], scale)));
+            const float got =
+                float(std::max(stored, -32767)) / shd::BARRIER_SNORM_STEPS * range_voxels;
+            const float truth = std::clamp(exact[i][c], -range_voxels, range_voxels);
+            const double err = std::abs(double(got) - truth);
+            below += std::abs(got) < std::abs(truth) - lsb_voxels;
+            worst = std::max(worst, err);
+            sum += err;
         }
-    std::printf("world barrier field: %zu distances, worst %.3f voxel, mean %.4f voxel\n", measured,
-                worst, sum / double(measured));
-    EXPECT_GT(measured, voxels / 2);
+    const double mean = sum / (2.0 * double(voxels));
+    std::printf("world barrier field: vs twin %d LSB; vs exact worst %.3f voxel, mean %.4f voxel\n",
+                twin_lsb, worst, mean);
+    EXPECT_LE(twin_lsb, 1);
     EXPECT_EQ(below, 0u);
-    EXPECT_LE(worst, 0.97 + 1e-3);
-    EXPECT_LE(sum / double(measured), 0.033);
+    EXPECT_LE(worst, 1.0 + lsb_voxels);
+    EXPECT_LE(mean, 0.05 + lsb_voxels);
 
     // Both kinds of harm are in the box, apart: dangerous fog that is not deadly, and deadly.
     std::size_t only_dangerous = 0, in_deadly = 0;

@@ -102,12 +102,14 @@ TEST_F(WorldSampling, GlslAndCppSampleTheSameField) {
     // filter: the sampler quantises each axis's weight to subTexelPrecisionBits (b) bits, so
     // each weight is off by at most 2^-b and the filtered value by 3 x 2^-b times the spread
     // of the 8 texels it blends (Footprint), plus its own rounding of the blend (an 8-bit
-    // format's filter result is not exact: 1/255 of one step at most, 0.5/255 taken twice).
+    // format's filter result is not exact: a trilinear fetch is three lerps, each rounded to
+    // an 8-bit step, 0.5/255 taken three times; 1.49 steps measured over the 262,144 voxel
+    // centres of tests/barrier/barrier_world_gpu_test.cpp).
     // The distance in metres is u x 2 range, the density u x WORLD_DENSITY_MAX, k is compared
     // on its log code where the density exceeds 0.01. Outside the grid and in empty cells
     // both compute the same closed form in float: 1e-4 m.
     const float quantum = 3.0f * std::ldexp(1.0f, -int(sub_texel_bits()));
-    const float blend_rounding = 1.0f / 255.0f;
+    const float blend_rounding = 1.5f / 255.0f;
     double worst[4] = {0, 0, 0, 0};  // excess over the tolerance: distance, density, k, albedo
     double largest[4] = {0, 0, 0, 0};
     std::size_t filtered = 0, noise_mismatch = 0, danger_mismatch = 0, closed_form = 0;
