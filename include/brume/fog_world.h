@@ -65,14 +65,15 @@ struct FogInstanceId {
 // What the world holds (the memory report and the debug overlay read it).
 struct FogWorldStats {
     std::uint32_t instances = 0;
-    std::uint32_t models = 0;           // distinct model files open
-    std::uint32_t allocated_tiles = 0;  // atlas slots in use (own and shared uniform tiles)
-    std::uint32_t own_tiles = 0;        // cells with a tile of their own
-    std::uint32_t uniform_tiles = 0;    // shared uniform slots
-    std::uint32_t uniform_cells = 0;    // cells that read a shared uniform slot
-    std::uint32_t uniform_reuse = 0;    // slots saved by sharing: uniform_cells - uniform_tiles
-    std::uint32_t dropped_cells = 0;    // cells read as empty because the atlas is full
-    std::uint32_t dirty_cells = 0;      // cells waiting for their tile write
+    std::uint32_t harmful_instances = 0;  // of them, of a dangerous or deadly material
+    std::uint32_t models = 0;             // distinct model files open
+    std::uint32_t allocated_tiles = 0;    // atlas slots in use (own and shared uniform tiles)
+    std::uint32_t own_tiles = 0;          // cells with a tile of their own
+    std::uint32_t uniform_tiles = 0;      // shared uniform slots
+    std::uint32_t uniform_cells = 0;      // cells that read a shared uniform slot
+    std::uint32_t uniform_reuse = 0;      // slots saved by sharing: uniform_cells - uniform_tiles
+    std::uint32_t dropped_cells = 0;      // cells read as empty because the atlas is full
+    std::uint32_t dirty_cells = 0;        // cells waiting for their tile write
     // The model tile cache (src/world/model_tile_cache.h).
     std::uint64_t cache_hits = 0, cache_misses = 0, cache_loads = 0, cache_evictions = 0;
     std::uint64_t cache_load_failures = 0;

@@ -71,6 +71,25 @@ struct GBufferSample {
     vec3 albedo;
 };
 
+// The host's geometry voxelised for the barrier field (brume/barrier.h, BarrierGeometry): an
+// R8 volume of texels of `texel_m`, texel v's centre at (origin + v + 0.5) x texel_m.
+struct HostOccupancyParams {
+    ivec4 origin;  // xyz: texel 0 as a world index of texels; w: texels along an edge
+    vec4 texel;    // x: texel edge (m); yzw: 0
+};
+BR_STATIC_ASSERT_SIZE(HostOccupancyParams, 32);
+
+// A texel's occupancy from the scene's signed distance at its centre: 1 - (d / texel + 0.5),
+// clamped, so that a trilinear fetch crosses 0.5 where a surface crosses the lattice, to the
+// accuracy of the distance's linearity over a texel (its surface, not only its centres).
+BR_INLINE float host_occupancy(float distance_m, float texel_m) {
+    return clamp(0.5f - distance_m / texel_m, 0.0f, 1.0f);
+}
+
+BR_INLINE vec3 host_occupancy_texel_centre(HostOccupancyParams p, ivec3 v) {
+    return (vec3(ivec3(p.origin.x, p.origin.y, p.origin.z) + v) + 0.5f) * p.texel.x;
+}
+
 BR_NAMESPACE_END
 
 #endif

@@ -1,4 +1,5 @@
-// The demo host's three passes, one file each: G-buffer, shadow cascades, lighting.
+// The demo host's passes, one file each: G-buffer, shadow cascades, lighting, and the
+// geometry voxelised for the barrier field.
 // Inputs and outputs of each are listed in docs/pipeline.md.
 #pragma once
 
@@ -16,5 +17,9 @@ void record_shadow_cascades_pass(gpu::Recorder& rec, HostSceneState& s);
 void record_lighting_pass(gpu::Recorder& rec, HostSceneState& s, gpu::Image& depth,
                           gpu::Image& color, const AtmosphereTables* atmosphere,
                           const VolumetricShadow& shadow);
+
+// Writes the scene's occupancy around the camera into s.barrier_occupancy (R8, N^3).
+void record_barrier_occupancy_pass(gpu::Recorder& rec, HostSceneState& s,
+                                   const shd::HostOccupancyParams& params);
 
 }  // namespace brume

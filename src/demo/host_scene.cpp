@@ -124,6 +124,34 @@ void fill_scene_frame(const Scene& scene, std::span<const MediumVolume> volumes,
     f.media.ground_luminance = scene.ground_luminance;
 }
 
+// The engine's part of the barrier field: its geometry voxelised around the camera, while a
+// barrier runs (a fog world exists), at the barrier's voxels with a texel of margin on each
+// side (the context snaps its box from the view matrix, which may round the other way at a
+// voxel's face); written again only when the box moves, which the revision tells the context.
+static void record_geometry_for_barrier(gpu::Recorder& rec, HostSceneState& s) {
+    const BarrierDesc& b = s.volumetrics->desc().barrier;
+    if (!s.volumetrics->has_fog_world() || !b.enabled) return;
+    shd::HostOccupancyParams p{};
+    const glm::ivec3 origin =
+        glm::ivec3(glm::floor(s.camera.position / b.voxel_m)) - int(b.resolution / 2) - 1;
+    p.origin = glm::ivec4(origin, int(b.resolution + 2));
+    p.texel = glm::vec4(b.voxel_m, 0.0f, 0.0f, 0.0f);
+    if (!s.barrier_occupancy) {
+        gpu::ImageDesc d;
+        d.name = "host barrier occupancy";
+        d.format = VK_FORMAT_R8_UNORM;
+        d.kind = gpu::ImageKind::image3d;
+        d.width = d.height = d.depth = b.resolution + 2;
+        d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+        s.barrier_occupancy = gpu::Image::create(*s.context, d);
+    } else if (p.origin == s.occupancy_params.origin) {
+        return;
+    }
+    record_barrier_occupancy_pass(rec, s, p);
+    s.occupancy_params = p;
+    ++s.occupancy_revision;
+}
+
 void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu::GpuTimer* timer,
                              const HostTargets& targets) {
     HostSceneState& s = *state_;
@@ -154,6 +182,7 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
         rec.update_buffer(s.frame_buffer, &s.constants, sizeof(s.constants));
         record_gbuffer_pass(rec, s, depth);
         record_shadow_cascades_pass(rec, s);
+        record_geometry_for_barrier(rec, s);
     }
     // Brume's frame description, as an engine fills it.
     ShadowCascades& cascades = s.shadow_cascades;
@@ -187,6 +216,11 @@ void HostScene::record_frame(VkCommandBuffer cmd, std::uint32_t frame_index, gpu
     f.previous_exposure = f.exposure;
     fill_scene_frame(s.scene, s.fog_volumes, f);
     f.cascades = cascades;
+    if (s.barrier_occupancy) {
+        const shd::HostOccupancyParams& o = s.occupancy_params;
+        f.barrier_geometry = {&s.barrier_occupancy, glm::vec3(glm::ivec3(o.origin)) * o.texel.x,
+                              o.texel.x, s.occupancy_revision};
+    }
     s.volumetrics->set_options(s.options);
     // The part of Brume's frame the lighting reads: the volumetric shadow volume, so that fog
     // shadows the ground and walls.

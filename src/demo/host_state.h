@@ -67,6 +67,11 @@ struct HostSceneState {
     bool has_froxel_volume = false;
     // The last frame's cascades as the context was given them.
     ShadowCascades shadow_cascades;
+    // The geometry voxelised around the camera for the barrier field (R8, the barrier's box),
+    // written again when the box moves; its revision tells the context so.
+    gpu::Image barrier_occupancy;
+    shd::HostOccupancyParams occupancy_params{};
+    std::uint64_t occupancy_revision = 0;
 
     CameraState camera, previous_camera;
     bool has_previous = false;

@@ -228,7 +228,7 @@ void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
                 if (!prepared_)
                     throw Error(
                         fmt::format("{}: prepare() the frame before the graph executes", where_));
-                if (generate_)
+                if (generate_ && !no_fog_)
                     record_barrier_classify_pass(rec, classify_, world_, g.image(classification_));
             });
     graph.add_pass(
@@ -242,7 +242,7 @@ void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
             if (!prepared_)
                 throw Error(
                     fmt::format("{}: prepare() the frame before the graph executes", where_));
-            if (generate_)
+            if (generate_ && !no_fog_)
                 record_barrier_seed_pass(rec, seed_, g.image(classification_), g.image(occupancy_),
                                          g.image(classes_));
         });
@@ -253,7 +253,7 @@ void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
             for (core::GraphImage s : sites_) b.write(s);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
-            if (!generate_) return;
+            if (!generate_ || no_fog_) return;
             Images i = images(g);
             record_barrier_reduce_pass(rec, {g.image(classes_), i.sites, i.nearest,
                                              settings_.resolution, box_.origin_voxel});
@@ -266,7 +266,7 @@ void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
             for (core::GraphImage s : nearest_) b.write(s);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
-            if (!generate_) return;
+            if (!generate_ || no_fog_) return;
             Images i = images(g);
             record_barrier_propagate_pass(rec, {g.image(classes_), i.sites, i.nearest,
                                                 settings_.resolution, box_.origin_voxel});
@@ -280,6 +280,10 @@ void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             if (!generate_) return;
+            if (no_fog_) {  // outside both classes everywhere, farther than the range
+                rec.clear_image(g.image(field_), glm::vec4(1.0f, 1.0f, 0.0f, 0.0f));
+                return;
+            }
             Images i = images(g);
             record_barrier_jump_flood_pass(
                 rec,
@@ -302,6 +306,7 @@ void BarrierField::decide(bool changed, std::initializer_list<const void*> image
     };
     add(&seed_, sizeof(seed_));
     if (source_ == BarrierFogSource::world) add(&classify_, sizeof(classify_));
+    add(&no_fog_, sizeof(no_fog_));
     for (const void* image : images) add(&image, sizeof(image));
     generate_ = changed || !generated_ || inputs != inputs_;
     if (generate_) {
@@ -321,6 +326,7 @@ void BarrierField::prepare(glm::vec3 camera_m, const BarrierVolume& classificati
     check_barrier_classification(classification, where_);
     if (occupancy) check_barrier_occupancy(*occupancy, where_);
     box_ = box;
+    no_fog_ = false;
     seed_ = barrier_seed_params(settings_, box_, classification, occupancy);
     graph_->bind_import(classification_, *classification.image);
     graph_->bind_import(occupancy_, occupancy ? *occupancy->image : no_geometry_);
@@ -339,6 +345,7 @@ void BarrierField::prepare(glm::vec3 camera_m, const BarrierWorldSource& world,
     if (occupancy) check_barrier_occupancy(*occupancy, where_);
     box_ = box;
     world_ = world;
+    no_fog_ = !world.any_harmful;
     classify_ =
         barrier_classify_params(world.constants, box.origin_voxel, box.resolution, box.voxel_m);
     // The classification is the box itself, one texel per voxel (texel centres on voxel

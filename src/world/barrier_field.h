@@ -68,8 +68,10 @@ struct BarrierVolume {
 };
 
 // The classification: R8G8_UNORM, R16G16_UNORM, R16G16_SFLOAT or R32G32_SFLOAT (r: the
-// density of fog whose material is DangerClass::dangerous, g: DangerClass::deadly; fog of
-// DangerClass::none is in neither). The occupancy: R8_UNORM (1: solid). Throws
+// density of harmful fog, DangerClass::dangerous or deadly, g: of DangerClass::deadly; fog of
+// DangerClass::none is in neither; the seed tests max(r, g) for dangerous, so a source whose
+// r holds dangerous fog alone is read the same at a texel, though its filtered r may dip
+// where dangerous fog meets deadly fog). The occupancy: R8_UNORM (1: solid). Throws
 // brume::Error naming `where` and the image for a missing image, one that is not 3D, not
 // sampled or of another format, and for a mapping that is not finite or a texel <= 0.
 void check_barrier_classification(const BarrierVolume& volume, const char* where);
@@ -173,6 +175,7 @@ private:
     BarrierBox box_;
     bool prepared_ = false;
     bool generate_ = true;    // this frame's passes write the field
+    bool no_fog_ = false;     // ... and it is the constant of no harmful fog (a clear)
     bool generated_ = false;  // the field holds a generated frame (since declare)
     std::uint64_t generated_frames_ = 0;
     std::vector<std::byte> inputs_;  // what the field was last generated from (decide())

@@ -25,6 +25,10 @@ struct BarrierWorldSource {
     gpu::Image* indirection = nullptr;  // R16_UINT over the cells
     gpu::Image* density = nullptr;      // the density layer (BC5)
     gpu::Image* material = nullptr;     // the material layer (BC3: albedo, material id)
+    // False when no fog of the world is dangerous or deadly: then every voxel is outside both
+    // classes, farther than the range, and the field is that constant (cleared, not
+    // transformed).
+    bool any_harmful = true;
 };
 
 // Throws brume::Error naming `where`.world for a missing image.
