@@ -142,7 +142,8 @@ static void record_geometry_for_barrier(gpu::Recorder& rec, HostSceneState& s) {
         d.format = VK_FORMAT_R8_UNORM;
         d.kind = gpu::ImageKind::image3d;
         d.width = d.height = d.depth = b.resolution + 2;
-        d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+        d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                  VK_IMAGE_USAGE_TRANSFER_SRC_BIT;  // read back by the tests and debug views
         s.barrier_occupancy = gpu::Image::create(*s.context, d);
     } else if (p.origin == s.occupancy_params.origin) {
         return;
