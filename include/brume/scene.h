@@ -142,6 +142,18 @@ struct HeightFogDesc {
     PhaseDesc phase;
 };
 
+// The shroud's ground fog (talk: "Barrier": "as a bonus we get ground fog in the shroud for
+// free"): inside dangerous fog, where the nearest interface lies below (the ground: geometry
+// holds no fog), a layer of fog of extinction `extinction_per_m` at the ground falls off as
+// exp(-height / height_m), read from the barrier field around the camera (brume/barrier.h).
+struct ShroudGroundFogDesc {
+    bool enabled = false;
+    float extinction_per_m = 0.05f;  // at the ground (1/m)
+    float height_m = 2.0f;           // its falloff's height (m)
+    glm::vec3 albedo{0.9f};
+    PhaseDesc phase;
+};
+
 enum class VolumeShape : std::uint32_t { box = 0, sphere = 1 };
 
 // A homogeneous participating medium inside a shape. Overlapping media add their
@@ -184,6 +196,7 @@ struct MediumVolume {
 
 struct MediaDesc {
     HeightFogDesc height_fog;
+    ShroudGroundFogDesc shroud_ground_fog;
     std::vector<MediumVolume> volumes;
     // Voxel fog: baked models placed in the world volume (brume/fog_world.h); a scene file's
     // model paths are resolved against its folder.

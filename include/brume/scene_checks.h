@@ -387,6 +387,14 @@ inline void check(const HeightFogDesc& fog, const Report& r) {
     check(fog.phase, Under(r, {"phase"}));
 }
 
+inline void check(const ShroudGroundFogDesc& fog, const Report& r) {
+    const detail::Fields f(r, sections::shroud_ground_fog);
+    f.number("extinction", fog.extinction_per_m);
+    f.number("height", fog.height_m);
+    f.vec3("albedo", fog.albedo);
+    check(fog.phase, Under(r, {"phase"}));
+}
+
 inline void check(const DensityTextureUse& d, const Report& r) {
     const detail::Fields f(r, sections::density_texture);
     // The slice count is the file's way of giving the texture's depth.

@@ -404,6 +404,7 @@ inline constexpr Key k_capsule[] = {
 
 inline constexpr Key k_media[] = {
     nullable(object("height_fog", "height_fog")),
+    nullable(object("shroud_ground_fog", "shroud_ground_fog")),
     array("volumes", "medium_box medium_sphere", closed(0.0, SceneLimits::max_medium_volumes)),
     array("fog_instances", "fog_instance", closed(0.0, SceneLimits::max_fog_instances)),
 };
@@ -432,6 +433,15 @@ inline constexpr Key k_height_fog[] = {
     required(number("density", k_coefficient)),
     number("falloff", closed(0.0, k_max_fog_falloff_per_m)),
     number("base_height", k_coord),
+    vec3("albedo", k_albedo),
+    object("phase", "phase"),
+};
+
+// The shroud's ground fog: read from the barrier field, so it exists only near the camera,
+// inside dangerous fog, over the engine's geometry.
+inline constexpr Key k_shroud_ground_fog[] = {
+    required(number("extinction", k_coefficient)),
+    number("height", open_closed(0.0, k_max_coord)),
     vec3("albedo", k_albedo),
     object("phase", "phase"),
 };
@@ -507,6 +517,8 @@ inline constexpr Section sphere{"sphere", "/geometry/primitives/*", keys::k_sphe
 inline constexpr Section capsule{"capsule", "/geometry/primitives/*", keys::k_capsule};
 inline constexpr Section media{"media", "/media", keys::k_media};
 inline constexpr Section height_fog{"height_fog", "/media/height_fog", keys::k_height_fog};
+inline constexpr Section shroud_ground_fog{"shroud_ground_fog", "/media/shroud_ground_fog",
+                                           keys::k_shroud_ground_fog};
 inline constexpr Section phase{"phase", "/media/**/phase", keys::k_phase};
 inline constexpr Section medium_box{"medium_box", "/media/volumes/*", keys::k_medium_box};
 inline constexpr Section medium_sphere{"medium_sphere", "/media/volumes/*", keys::k_medium_sphere};
@@ -538,6 +550,7 @@ inline constexpr const Section* k_all[] = {
     &capsule,
     &media,
     &height_fog,
+    &shroud_ground_fog,
     &phase,
     &medium_box,
     &medium_sphere,

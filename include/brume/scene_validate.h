@@ -83,6 +83,9 @@ inline void validate(const PhaseDesc& phase, const std::string& where) {
 inline void validate(const HeightFogDesc& fog, const std::string& where) {
     scene::detail::validate_with_fields(fog, where);
 }
+inline void validate(const ShroudGroundFogDesc& fog, const std::string& where) {
+    scene::detail::validate_with_fields(fog, where);
+}
 inline void validate(const DensityTextureUse& texture, const std::string& where) {
     scene::detail::validate_with_fields(texture, where);
 }

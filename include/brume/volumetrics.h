@@ -124,6 +124,9 @@ struct FrameClock {
 // What fills the space the frame describes.
 struct FrameMedia {
     HeightFogDesc height_fog;
+    // The shroud's ground fog, from the barrier field (brume/scene.h): only while a barrier
+    // field runs (a fog world with harmful fog), within its box around the camera.
+    ShroudGroundFogDesc shroud_ground_fog;
     // The injected fog volumes of this frame (at most 4096; a VFX system's list). Density
     // textures are shared by pointer; a new set of textures is uploaded in the frame.
     std::span<const MediumVolume> fog_volumes;

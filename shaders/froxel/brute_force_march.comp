@@ -36,6 +36,9 @@ layout(std140, set = 0, binding = 11) uniform ShadowVolume { ShadowVolumeConstan
 layout(set = 0, binding = 12) uniform sampler3D shadow_optical_depth;
 float br_shadow_volume_fetch(vec3 uvw) { return textureLod(shadow_optical_depth, uvw, 0.0f).r; }
 #include "shared/shadow_volume_sample_body.h"
+// The barrier field, for the shroud's ground fog (a 1^3 stand-in when it is off).
+layout(set = 0, binding = 13) uniform sampler3D ground_fog_field;
+vec2 br_barrier_field_texel(ivec3 v) { return texelFetch(ground_fog_field, v, 0).rg; }
 #include "shared/froxel_media_body.h"
 #include "shared/sky_pass_body.h"
 #include "shared/froxel_in_scatter_body.h"

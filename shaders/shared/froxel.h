@@ -14,6 +14,7 @@
 #ifndef BRUME_SHARED_FROXEL_H
 #define BRUME_SHARED_FROXEL_H
 
+#include "shared/barrier.h"
 #include "shared/common.h"
 #include "shared/froxel_depth.h"
 #include "shared/height_fog.h"
@@ -52,8 +53,14 @@ struct FroxelConstants {
                                  // leaves open
     uvec4 bins;                  // fog volume culling: x bin size (froxel columns), y bins across,
                                  // z bins down
+    // The shroud's ground fog (talk: "Barrier": ground fog in the shroud), from the barrier
+    // field: x extinction at the ground (1/m), y height of its falloff (m), z 1 when enabled.
+    vec4 ground_fog;
+    vec4 ground_fog_albedo;               // rgb single-scattering albedo
+    vec4 ground_fog_phase;                // g0, g1, weight of g1
+    BarrierQueryParams ground_fog_field;  // the barrier field's box and range it reads
 };
-BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 16 * 16 + 32);
+BR_STATIC_ASSERT_SIZE(FroxelConstants, 2 * 64 + 22 * 16 + 32);
 
 // An injected fog volume (the talk's VolumetricFogInjectInstanceData): a homogeneous medium
 // in a box turned about y, or a sphere. Each frame the CPU culls them to the froxels they

@@ -7,10 +7,28 @@
 //   uint br_volume_bin_entry(uint bin, uint k); the k-th one's index
 //   float br_density_texel(uint index);         a density texture's texel, 0..1 (fog_volume_body.h)
 //   GpuPointLight br_point_light(uint index);   index < froxel.counts.x
+//   vec2 br_barrier_field_texel(ivec3 voxel);   the barrier field's SNORM pair (the shroud's
+//                                               ground fog; any value when it is off)
 // and includes shared/froxel.h, shared/height_fog.h, shared/phase.h and shared/host_scene.h
 // (for GpuPointLight) first. It includes shared/fog_volume_body.h.
 
 #include "shared/fog_volume_body.h"
+#include "shared/barrier_sample_body.h"
+
+// The shroud's ground fog at p (shared/barrier.h, barrier_ground_fog): from the dangerous
+// distance at p and one barrier voxel above it, where both lie in the field's box; 0 outside
+// it, where the field knows nothing.
+float froxel_ground_fog_extinction(vec3 p) {
+    if (!(froxel.ground_fog.z > 0.5f)) return 0.0f;
+    float voxel = froxel.ground_fog_field.field.x;
+    vec3 up = p + vec3(0.0f, voxel, 0.0f);
+    if (!barrier_within_box(froxel.ground_fog_field, p) ||
+        !barrier_within_box(froxel.ground_fog_field, up))
+        return 0.0f;
+    float d = barrier_distance_at(froxel.ground_fog_field, p).x;
+    float d_up = barrier_distance_at(froxel.ground_fog_field, up).x;
+    return froxel.ground_fog.x * barrier_ground_fog(d, d_up, voxel, froxel.ground_fog.y);
+}
 
 // The media over a froxel's depth segment: scattering (rgb), monochrome extinction and
 // emission (sigma_a L_e, rgb) summed over the height fog and the fog volumes the segment
@@ -100,6 +118,17 @@ FroxelMedia froxel_media_at(vec3 p, vec3 seg_a, vec3 seg_b, ivec3 f, float heigh
         m.extinction += sigma_t;
         float w = br_luminance(sigma_s);
         phase_sum += vec3(froxel.height_fog_phase) * w;
+        phase_weight += w;
+    }
+    // The shroud's ground fog, at the sample point (its field is 1 m voxels: the jitter's
+    // mean over frames averages it over the froxel).
+    float ground = froxel_ground_fog_extinction(p);
+    if (ground > 1e-20f) {
+        vec3 sigma_s = vec3(froxel.ground_fog_albedo) * ground;
+        m.scattering += sigma_s;
+        m.extinction += ground;
+        float w = br_luminance(sigma_s);
+        phase_sum += vec3(froxel.ground_fog_phase) * w;
         phase_weight += w;
     }
     // Where p lies along the segment, in [0, 1].

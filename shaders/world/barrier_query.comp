@@ -20,8 +20,8 @@ void main() {
     if (i >= query.count.x) return;
     vec3 p = points[i].xyz;
     // z: 1 within the box, 0 beyond the field's reach (distances then 0, not a measurement).
-    if (barrier_within_box(p))
-        distances[i] = vec4(barrier_distance_at(p), 1.0f, 0.0f);
+    if (barrier_within_box(query, p))
+        distances[i] = vec4(barrier_distance_at(query, p), 1.0f, 0.0f);
     else
         distances[i] = vec4(0.0f);
 }

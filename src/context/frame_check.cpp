@@ -186,6 +186,8 @@ void check_frame(const VolumetricsDesc& desc, const VolumetricsFrame& frame) {
         validate(frame.point_lights[i], fmt::format("frame.point_lights[{}]", i));
 
     if (frame.media.height_fog.enabled) validate(frame.media.height_fog, "frame.media.height_fog");
+    if (frame.media.shroud_ground_fog.enabled)
+        validate(frame.media.shroud_ground_fog, "frame.media.shroud_ground_fog");
     for (const auto& [v, name] : {std::pair{frame.media.sky_luminance, "sky_luminance"},
                                   std::pair{frame.media.ground_luminance, "ground_luminance"}})
         if (!finite3(v) || v.x < 0.0f || v.y < 0.0f || v.z < 0.0f)

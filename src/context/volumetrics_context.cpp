@@ -7,11 +7,12 @@
 //                           before the graph: the engine's lighting may read it first
 //   4. sky                  the sky layer: sky pixels, the air beyond the froxel volume
 //                           (atmosphere/)
-//   5. froxel volume        depth, populate, in-scatter, integrate, apply -> the fog layer
+//   5. barrier field        with a fog world: classify, seed, reduce, propagate, jump flood,
+//                           query (world/barrier_field.h): gameplay's, and the shroud's
+//                           ground fog the froxel volume reads
+//   6. froxel volume        depth, populate, in-scatter, integrate, apply -> the fog layer
 //                           (froxel/)
-//   6. composite            the layers over the engine's colour, far to near (composite/)
-//   7. barrier field        with a fog world: classify, seed, reduce, propagate, jump flood,
-//                           query (world/barrier_field.h); gameplay's, not the image's
+//   7. composite            the layers over the engine's colour, far to near (composite/)
 // build_graph() declares them in a core::FrameGraph; record() checks the frame, fills the
 // constants and uploads, and executes the graph.
 #include "brume/volumetrics.h"
@@ -138,7 +139,10 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
                                    s.shadow_volume->optical_depth());
             });
     }
-    // 5. The froxel volume: the fog layer, the media and the air in front of every pixel up
+    // 5. The barrier field: the world volume's dangerous and deadly fog around the camera,
+    //    for gameplay and for the shroud's ground fog the froxel volume reads.
+    if (shape.barrier) s.barrier->declare(g, world::BarrierFogSource::world);
+    // 6. The froxel volume: the fog layer, the media and the air in front of every pixel up
     //    to 10 km. Kept after the frame: the engine may read it (fog_in_scatter()).
     if (shape.froxels) {
         s.fog_in_scatter = layer("fog in-scatter", core::Lifetime::persistent);
@@ -146,7 +150,7 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
         s.froxels->declare(g, {s.brume_depth, s.cascades, s.fog_in_scatter, s.fog_transmittance},
                            shape.brute_force_steps);
     }
-    // 6. The composite: the one pass that writes the engine's colour (or the output).
+    // 7. The composite: the one pass that writes the engine's colour (or the output).
     if (shape.sky || shape.froxels)
         g.add_pass(
             "composite",
@@ -169,8 +173,6 @@ void build_graph(VolumetricsState& s, const GraphShape& shape) {
                     layers.fog = {&r.image(s.fog_in_scatter), &r.image(s.fog_transmittance)};
                 composite::record_composite_pass(rec, layers, r.image(target));
             });
-    // 7. The barrier field: the world volume's dangerous and deadly fog around the camera.
-    if (shape.barrier) s.barrier->declare(g, world::BarrierFogSource::world);
     g.compile();
     s.shape = shape;
     s.graph_built = true;
@@ -374,6 +376,12 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         f.shadow_constants = &s.shadow_volume->constants_buffer();
         f.shadow_optical_depth = &s.shadow_volume->optical_depth();
         f.shadows_changed = s.world && s.world_inputs.changed;
+        // The shroud's ground fog reads the field this frame's barrier passes write first.
+        if (shape.barrier && frame.media.shroud_ground_fog.enabled) {
+            f.ground_fog = frame.media.shroud_ground_fog;
+            f.barrier_field = &s.graph->image(s.barrier->field());
+            f.ground_fog_field = world::barrier_query_params(s.barrier->box());
+        }
         s.froxels->prepare(rec, f);
     }
 

@@ -118,6 +118,7 @@ void fill_scene_frame(const Scene& scene, std::span<const MediumVolume> volumes,
     f.moon = scene.moon;
     f.point_lights = scene.lights;
     f.media.height_fog = scene.media.height_fog;
+    f.media.shroud_ground_fog = scene.media.shroud_ground_fog;
     f.media.fog_volumes = volumes;
     f.media.atmosphere = scene.atmosphere;
     f.media.sky_luminance = scene.sky_luminance;

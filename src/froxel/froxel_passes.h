@@ -30,7 +30,8 @@ struct FroxelPassResources {
 
 void record_froxel_depth_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& scene_depth);
 void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades,
-                          gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth);
+                          gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth,
+                          gpu::Image& ground_fog_field);
 void record_in_scatter_pass(gpu::Recorder& rec, FroxelPassResources& r,
                             atmosphere::AtmosphereLuts* atmosphere);
 void record_integrate_pass(gpu::Recorder& rec, FroxelPassResources& r);

@@ -191,6 +191,14 @@ FroxelVolume::FroxelVolume(gpu::Context& context, core::FrameRing& ring, std::ui
     bin_entry_buffer_ =
         gpu::Buffer::create(context, "fog volume bin entries", entry_bytes,
                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    gpu::ImageDesc nf;
+    nf.name = "froxel no ground fog field";
+    nf.format = VK_FORMAT_R16G16_SNORM;
+    nf.kind = gpu::ImageKind::image3d;
+    nf.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    no_ground_fog_field_ = gpu::Image::create(context, nf);
+    const std::byte zero[4] = {};
+    gpu::upload_image(context, no_ground_fog_field_, std::span<const std::byte>(zero));
     set_fog_volumes({});
 }
 
@@ -312,6 +320,13 @@ shd::FroxelConstants FroxelVolume::make_constants(const FroxelFrame& frame) cons
     }
     k.counts = glm::uvec4(std::uint32_t(lights_.size()), std::uint32_t(volumes_.size()),
                           frame.atmosphere ? 1u : 0u, frame.jitter_index);
+    const ShroudGroundFogDesc& ground = frame.ground_fog;
+    if (ground.enabled && frame.barrier_field) {
+        k.ground_fog = glm::vec4(ground.extinction_per_m, ground.height_m, 1.0f, 0.0f);
+        k.ground_fog_albedo = glm::vec4(ground.albedo, 0.0f);
+        k.ground_fog_phase = glm::vec4(ground.phase.g0, ground.phase.g1, ground.phase.w, 0.0f);
+        k.ground_fog_field = frame.ground_fog_field;
+    }
     return k;
 }
 
@@ -438,7 +453,9 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
                               {"bin_entries", &bin_entry_buffer_},
                               {"density", &density_buffer_},
                               {"shadow_volume", frame_->shadow_constants},
-                              {"shadow_optical_depth", frame_->shadow_optical_depth}},
+                              {"shadow_optical_depth", frame_->shadow_optical_depth},
+                              {"ground_fog_field", &ground_fog_field(),
+                               rec.context().nearest_clamp_sampler()}},
                              &push, sizeof(push), p.groups_for({width_, height_, 1}));
             });
         return;
@@ -481,7 +498,7 @@ void FroxelVolume::declare(core::FrameGraph& graph, const FroxelGraphInputs& in,
         [this](gpu::Recorder& rec, core::PassResources& g) {
             FroxelPassResources r = pass_resources(g);
             record_populate_pass(rec, r, g.image(inputs_.cascades), *frame_->shadow_constants,
-                                 *frame_->shadow_optical_depth);
+                                 *frame_->shadow_optical_depth, ground_fog_field());
         });
     graph.add_pass(
         "froxel in-scatter",

@@ -105,6 +105,11 @@ struct FroxelFrame {
     // The shadows changed outside the fog volumes (the world volume was written): the
     // visibility's history is dropped (the light's direction is checked here).
     bool shadows_changed = false;
+    // The shroud's ground fog: its description and the barrier field it reads (R16G16_SNORM,
+    // its box and range in `ground_fog_field`), read when the passes execute; no field: none.
+    ShroudGroundFogDesc ground_fog;
+    gpu::Image* barrier_field = nullptr;
+    shd::BarrierQueryParams ground_fog_field{};
 };
 
 // The frame graph's images the volume's passes read and write beside its own.
@@ -152,6 +157,12 @@ public:
     // and their density texel pool, for the other features that read the same media.
     std::span<const shd::GpuFogVolume> frame_fog_volumes() const { return frame_volumes_; }
     gpu::Buffer& density_buffer() { return density_buffer_; }
+    // The barrier field the populate reads for the shroud's ground fog (or the stand-in).
+    gpu::Image& ground_fog_field() {
+        return frame_ && frame_->barrier_field && frame_->ground_fog.enabled
+                   ? *frame_->barrier_field
+                   : no_ground_fog_field_;
+    }
 
     // The frame's images (after record): froxel depth (2D, slice coordinate), populate's
     // media and radiance, and the integrated light (pre-exposed) and transmittance.
@@ -187,6 +198,8 @@ private:
     // The density textures' texels, 4 to a word, uploaded when the set of textures changes.
     std::vector<std::shared_ptr<const DensityTexture>> density_textures_;
     gpu::Buffer density_buffer_;
+    // Bound where there is no ground fog (no barrier field): a 1^3 RG16 SNORM of 0.
+    gpu::Image no_ground_fog_field_;
     std::vector<std::uint32_t> density_words_;  // to upload with the next frame
     bool density_pending_ = false;
     std::vector<shd::GpuPointLight> lights_;

@@ -6,7 +6,8 @@ namespace brume::froxel {
 // shadow volume) at a jittered point of
 // each froxel, blended with the reprojected history (froxel/populate.comp).
 void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image& cascades,
-                          gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth) {
+                          gpu::Buffer& shadow_volume, gpu::Image& shadow_optical_depth,
+                          gpu::Image& ground_fog_field) {
     gpu::ScopedPass pass(rec, "froxel populate");
     auto& p = rec.context().pipeline("froxel/populate");
     rec.dispatch(p,
@@ -25,7 +26,8 @@ void record_populate_pass(gpu::Recorder& rec, FroxelPassResources& r, gpu::Image
                   {"bin_entries", &r.bin_entries},
                   {"density", &r.density},
                   {"shadow_volume", &shadow_volume},
-                  {"shadow_optical_depth", &shadow_optical_depth}},
+                  {"shadow_optical_depth", &shadow_optical_depth},
+                  {"ground_fog_field", &ground_fog_field, rec.context().nearest_clamp_sampler()}},
                  nullptr, 0, p.groups_for(r.grid));
 }
 

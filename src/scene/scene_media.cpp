@@ -43,6 +43,19 @@ void parse_height_fog(const Obj& o, HeightFogDesc& f) {
     check(f, reader::FileReport(o));
 }
 
+void parse_shroud_ground_fog(const Obj& o, ShroudGroundFogDesc& f) {
+    o.allow();
+    f.enabled = true;  // the object's presence enables it
+    // Required: a ground fog without an extinction would silently be none.
+    f.extinction_per_m = o.req_float("extinction");
+    o.opt("height", f.height_m);
+    o.opt("albedo", f.albedo);
+    if (const reader::json* v = o.find("phase")) {
+        parse_phase(Obj(o.ctx(), *v, o.child("phase"), sections::phase), f.phase);
+    }
+    check(f, reader::FileReport(o));
+}
+
 void parse_density_texture(const Obj& d, DensityTextureUse& t, const std::string& base_dir) {
     const reader::Ctx& ctx = d.ctx();
     d.allow();
@@ -198,6 +211,14 @@ void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
     } else {
         parse_height_fog(Obj(ctx, *fog, o.child("height_fog"), sections::height_fog),
                          media.height_fog);
+    }
+    const reader::json* ground = o.find("shroud_ground_fog");
+    if (ground == nullptr || ground->is_null()) {
+        media.shroud_ground_fog.enabled = false;
+    } else {
+        parse_shroud_ground_fog(
+            Obj(ctx, *ground, o.child("shroud_ground_fog"), sections::shroud_ground_fog),
+            media.shroud_ground_fog);
     }
     if (const reader::json* instances = o.find("fog_instances")) {
         const std::string ptr = o.child("fog_instances");

@@ -207,6 +207,12 @@ std::string write_scene_json(const Scene& scene) {
                                {"albedo", vec(fog.albedo)},
                                {"phase", phase(fog.phase)}};
     }
+    const ShroudGroundFogDesc& ground = scene.media.shroud_ground_fog;
+    if (ground.enabled)
+        media["shroud_ground_fog"] = {{"extinction", shortest(ground.extinction_per_m)},
+                                      {"height", shortest(ground.height_m)},
+                                      {"albedo", vec(ground.albedo)},
+                                      {"phase", phase(ground.phase)}};
     ojson& volumes = media["volumes"] = ojson::array();
     for (const MediumVolume& m : scene.media.volumes) {
         ojson j;

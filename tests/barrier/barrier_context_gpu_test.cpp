@@ -131,7 +131,7 @@ TEST_F(BarrierContextGpu, AScenesDangerousFogAnswersGameplaysPoints) {
     for (std::size_t i = 0; i < 3; ++i) {
         SCOPED_TRACE(i);
         ASSERT_EQ(a[i].reach, BarrierReach::within);
-        const glm::vec2 expected = sampler.barrier_distance_at(points[i]);
+        const glm::vec2 expected = sampler.barrier_distance_at(sampler.query, points[i]);
         EXPECT_NEAR(a[i].dangerous_m, expected.x, 5e-5f);
         EXPECT_NEAR(a[i].deadly_m, expected.y, 5e-5f);
         // No deadly fog anywhere: the deadly distance saturates at the range.
@@ -167,7 +167,7 @@ TEST_F(BarrierContextGpu, AScenesDangerousFogAnswersGameplaysPoints) {
     std::printf("barrier answers: centre %.2f m, r = 20 m %.2f m, camera (r = 45 m) %.2f m\n",
                 a[0].dangerous_m, a[1].dangerous_m, a[2].dangerous_m);
     for (std::size_t i = 0; i < 3; ++i) {
-        const float want = truth.barrier_distance_at(points[i]).x;
+        const float want = truth.barrier_distance_at(truth.query, points[i]).x;
         std::printf("  point %zu: exact %.2f m\n", i, want);
         EXPECT_NEAR(a[i].dangerous_m, want, 2.84f * box.voxel_m) << i;
     }

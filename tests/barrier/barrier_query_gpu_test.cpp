@@ -115,7 +115,7 @@ TEST_F(BarrierQueryGpu, AnswersArriveAfterFramesInFlightAndMatchTheField) {
             SCOPED_TRACE(i);
             if (i < within) {
                 ASSERT_EQ(answers[i].reach, BarrierReach::within);
-                const glm::vec2 expected = sampler.barrier_distance_at(points[i]);
+                const glm::vec2 expected = sampler.barrier_distance_at(sampler.query, points[i]);
                 EXPECT_NEAR(answers[i].dangerous_m, expected.x, 5e-5f);
                 EXPECT_NEAR(answers[i].deadly_m, expected.y, 5e-5f);
             } else {

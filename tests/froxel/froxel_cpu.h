@@ -68,6 +68,16 @@ struct FroxelCpu {
     float br_density_texel(uint i) const { return float(density_texels[i]) * (1.0f / 255.0f); }
     uint br_volume_bin_entry(uint bin, uint k) const { return bins.entries[bins.bins[bin].x + k]; }
     GpuPointLight br_point_light(uint i) const { return lights[i]; }
+    // The barrier field for the shroud's ground fog: its SNORM pairs, x fastest (null: none,
+    // as the stand-in the GPU binds reads 0).
+    const std::vector<glm::i16vec2>* barrier_texels = nullptr;
+    vec2 br_barrier_field_texel(ivec3 v) const {
+        if (!barrier_texels) return vec2(0.0f);
+        const auto n = std::size_t(froxel.ground_fog_field.box_origin.w);
+        const glm::i16vec2 t =
+            (*barrier_texels)[(std::size_t(v.z) * n + std::size_t(v.y)) * n + std::size_t(v.x)];
+        return glm::max(vec2(t) / BARRIER_SNORM_STEPS, vec2(-1.0f));
+    }
     float br_cascade_texel(ivec3 t) const {
         const auto res = std::size_t(sky.cascade_params.x);
         return (
