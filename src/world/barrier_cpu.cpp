@@ -39,7 +39,8 @@ struct TransformEvaluator {
     std::span<const std::uint8_t> classes;  // when `from_classes`
     const std::vector<uvec4>* sites = nullptr;
     const std::vector<uvec4>* nearest = nullptr;
-    std::uint32_t sites_edge = 0, nearest_edge = 0;
+    const std::vector<uvec2>* neighbours = nullptr;  // level 0's refine
+    std::uint32_t sites_edge = 0, nearest_edge = 0, resolution = 0;
     bool from_classes = false;
 
     uvec4 br_barrier_sites_in(ivec3 q) const {
@@ -49,6 +50,15 @@ struct TransformEvaluator {
     uvec4 br_barrier_nearest_in(ivec3 q) const {
         if (!nearest) return uvec4(BARRIER_NO_SITE);
         return (*nearest)[index_of(q, nearest_edge)];
+    }
+    uint br_barrier_class_in(ivec3 v) const {
+        const bool inside = glm::all(glm::greaterThanEqual(v, ivec3(0))) &&
+                            glm::all(glm::lessThan(v, ivec3(int(sites_edge))));
+        return inside ? classes[index_of(v, sites_edge)] : 0u;
+    }
+    // Not const: it calls a function of the body.
+    uvec4 br_barrier_neighbours_in(ivec3 v) {
+        return barrier_neighbour_sets((*neighbours)[index_of(v, resolution)], v, resolution);
     }
 
 #include "shared/barrier_transform_body.h"
@@ -64,6 +74,7 @@ namespace {
 using shd::index_of;
 using shd::SeedEvaluator;
 using shd::TransformEvaluator;
+using shd::uvec2;
 using shd::uvec3;
 using shd::uvec4;
 using shd::vec4;
@@ -175,6 +186,17 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
             sites[k - 1][index_of(glm::ivec3(q), edge)] = e.barrier_reduce_voxel(q, p);
         });
     }
+    // level 0's neighbour masks.
+    std::vector<uvec2> neighbours(std::size_t(n) * n * n);
+    {
+        TransformEvaluator e;
+        e.from_classes = true;
+        e.classes = classes;
+        e.sites_edge = n;
+        for_each_voxel(n, [&](uvec3 v) {
+            neighbours[index_of(glm::ivec3(v), n)] = e.barrier_neighbours_voxel(glm::ivec3(v));
+        });
+    }
     // propagate: exact at the top, refined down.
     std::vector<std::vector<uvec4>> nearest(levels + 1);
     {
@@ -198,9 +220,12 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.sites_edge = edge;
         e.nearest = &nearest[k + 1];
         e.nearest_edge = p.level.z;
+        e.neighbours = &neighbours;
+        e.resolution = n;
         nearest[k].resize(std::size_t(edge) * edge * edge);
         for_each_voxel(edge, [&](uvec3 q) {
-            nearest[k][index_of(glm::ivec3(q), edge)] = e.barrier_refine_voxel(q, p);
+            nearest[k][index_of(glm::ivec3(q), edge)] =
+                k == 0 ? e.barrier_refine_seed_voxel(q, p) : e.barrier_refine_voxel(q, p);
         });
     }
     // jump flood, then the signed distances.
@@ -209,10 +234,9 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
     e.nearest_edge = n;
     std::vector<glm::vec2> out(std::size_t(n) * n * n);
     for_each_voxel(n, [&](uvec3 v) {
-        vec4 d2;
-        e.barrier_jump_flood_voxel(v, n, 1, d2);
         const std::size_t i = index_of(glm::ivec3(v), n);
-        out[i] = shd::barrier_signed_voxels(classes[i], d2);
+        out[i] =
+            shd::barrier_signed_voxels(classes[i], e.barrier_jump_flood_voxel(v, n, 1, classes[i]));
     });
     return out;
 }

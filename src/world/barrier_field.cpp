@@ -140,7 +140,8 @@ std::uint32_t barrier_levels(std::uint32_t resolution) {
 
 std::uint64_t barrier_memory_bytes(std::uint32_t n) {
     const std::uint64_t voxels = std::uint64_t(n) * n * n;
-    std::uint64_t bytes = voxels * (1 + 16 + 4);  // classes, level-0 nearest, the field
+    // classes, neighbour masks, level-0 nearest, the field
+    std::uint64_t bytes = voxels * (1 + 8 + 16 + 4);
     for (std::uint32_t k = 1; k <= barrier_levels(n); ++k) {
         const std::uint64_t e = shd::barrier_level_edge(n, k);
         bytes += 2 * e * e * e * 16;  // sites and nearest
@@ -183,6 +184,7 @@ void BarrierField::declare(core::FrameGraph& graph) {
     classification_ = graph.import_image("barrier classification");
     occupancy_ = graph.import_image("barrier occupancy");
     classes_ = volume("barrier classes", VK_FORMAT_R8_UINT, n, core::Lifetime::transient);
+    neighbours_ = volume("barrier neighbours", VK_FORMAT_R32G32_UINT, n, core::Lifetime::transient);
     sites_.clear();
     nearest_.clear();
     for (std::uint32_t k = 0; k <= levels_; ++k) {
@@ -222,24 +224,26 @@ void BarrierField::declare(core::FrameGraph& graph) {
         "barrier reduce",
         [&](core::PassBuilder& b) {
             b.read(classes_);
+            b.write(neighbours_);
             for (core::GraphImage s : sites_) b.write(s);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             Images i = images(g);
-            record_barrier_reduce_pass(rec, {g.image(classes_), i.sites, i.nearest,
-                                             settings_.resolution, box_.origin_voxel});
+            record_barrier_reduce_pass(rec, {g.image(classes_), g.image(neighbours_), i.sites,
+                                             i.nearest, settings_.resolution, box_.origin_voxel});
         });
     graph.add_pass(
         "barrier propagate",
         [&](core::PassBuilder& b) {
-            b.read(classes_);
+            b.read(neighbours_);
             for (core::GraphImage s : sites_) b.read(s);
             for (core::GraphImage s : nearest_) b.write(s);
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             Images i = images(g);
-            record_barrier_propagate_pass(rec, {g.image(classes_), i.sites, i.nearest,
-                                                settings_.resolution, box_.origin_voxel});
+            record_barrier_propagate_pass(
+                rec, {g.image(classes_), g.image(neighbours_), i.sites, i.nearest,
+                      settings_.resolution, box_.origin_voxel});
         });
     graph.add_pass(
         "barrier jump flood",
@@ -250,10 +254,10 @@ void BarrierField::declare(core::FrameGraph& graph) {
         },
         [this, images](gpu::Recorder& rec, core::PassResources& g) {
             Images i = images(g);
-            record_barrier_jump_flood_pass(
-                rec,
-                {g.image(classes_), i.sites, i.nearest, settings_.resolution, box_.origin_voxel},
-                settings_.voxel_m / box_.range_m, g.image(field_));
+            record_barrier_jump_flood_pass(rec,
+                                           {g.image(classes_), g.image(neighbours_), i.sites,
+                                            i.nearest, settings_.resolution, box_.origin_voxel},
+                                           settings_.voxel_m / box_.range_m, g.image(field_));
         });
     // Declares no write: it works on the queries' own buffers and always runs.
     graph.add_pass(

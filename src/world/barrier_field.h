@@ -134,6 +134,7 @@ private:
     std::uint32_t levels_ = 0;
     core::FrameGraph* graph_ = nullptr;
     core::GraphImage classification_, occupancy_, classes_, field_;
+    core::GraphImage neighbours_;            // level 0's neighbour masks (rg32ui, N^3)
     std::vector<core::GraphImage> sites_;    // [k - 1]: level k's sites, k = 1 .. levels
     std::vector<core::GraphImage> nearest_;  // [k]: level k's nearest sites, k = 0 .. levels
     gpu::Image no_geometry_;                 // 1^3 R8 of 0, bound when there is no occupancy

@@ -9,12 +9,14 @@
 
 namespace brume::world {
 
-// The transform of a frame: the seed's classes (r8ui, N^3), the site pyramid (rgba32ui;
-// sites[k - 1] is level k, k = 1 .. levels, barrier_level_edge(N, k) along an edge) and the
-// nearest sites found at each level (rgba32ui; nearest[k], k = 0 .. levels), for the box of
-// N voxels whose voxel 0 is world voxel `origin`.
+// The transform of a frame: the seed's classes (r8ui, N^3), level 0's neighbour masks
+// (rg32ui, N^3: barrier_neighbours_voxel), the site pyramid (rgba32ui; sites[k - 1] is level
+// k, k = 1 .. levels, barrier_level_edge(N, k) along an edge) and the nearest sites found at
+// each level (rgba32ui; nearest[k], k = 0 .. levels), for the box of N voxels whose voxel 0
+// is world voxel `origin`.
 struct BarrierTransformImages {
     gpu::Image& classes;
+    gpu::Image& neighbours;
     std::span<gpu::Image* const> sites;
     std::span<gpu::Image* const> nearest;
     std::uint32_t resolution = 0;
@@ -31,7 +33,8 @@ void check_barrier_transform_images(const BarrierTransformImages& t);
 void record_barrier_seed_pass(gpu::Recorder& rec, const shd::BarrierSeedParams& params,
                               gpu::Image& classification, gpu::Image& occupancy,
                               gpu::Image& classes);
-// barrier_reduce_seed.comp, then barrier_reduce.comp per level: the site pyramid.
+// barrier_neighbours.comp (level 0's neighbour masks), barrier_reduce_seed.comp, then
+// barrier_reduce.comp per level: the site pyramid.
 void record_barrier_reduce_pass(gpu::Recorder& rec, const BarrierTransformImages& images);
 // barrier_coarse.comp at the top, then barrier_refine.comp down to level 1 and
 // barrier_refine_seed.comp at level 0.

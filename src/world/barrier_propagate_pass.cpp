@@ -26,9 +26,11 @@ void record_barrier_propagate_pass(gpu::Recorder& rec, const BarrierTransformIma
                               params, extent);
         } else {
             auto& p = rec.context().pipeline("world/barrier_refine_seed");
-            rec.dispatch_over(
-                p, {{"classes", &t.classes}, {"coarser", t.nearest[1]}, {"nearest", t.nearest[0]}},
-                params, extent);
+            rec.dispatch_over(p,
+                              {{"neighbours", &t.neighbours},
+                               {"coarser", t.nearest[1]},
+                               {"nearest", t.nearest[0]}},
+                              params, extent);
         }
     }
 }

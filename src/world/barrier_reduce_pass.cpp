@@ -18,6 +18,7 @@ void check_barrier_transform_images(const BarrierTransformImages& t) {
                             static_cast<int>(format)));
     };
     check(t.classes, t.resolution, VK_FORMAT_R8_UINT);
+    check(t.neighbours, t.resolution, VK_FORMAT_R32G32_UINT);
     if (t.nearest.size() != t.sites.size() + 1 || t.sites.empty())
         throw Error(fmt::format("barrier transform: {} site levels and {} nearest levels",
                                 t.sites.size(), t.nearest.size()));
@@ -36,10 +37,16 @@ shd::BarrierLevelParams barrier_level_params(const BarrierTransformImages& t, st
     return params;
 }
 
-// Level 1 from the classes, then each level from the one below (world/barrier_reduce*.comp).
+// Level 0's neighbour masks and level 1 from the classes, then each level from the one below
+// (world/barrier_neighbours.comp, barrier_reduce*.comp).
 void record_barrier_reduce_pass(gpu::Recorder& rec, const BarrierTransformImages& t) {
     check_barrier_transform_images(t);
     gpu::ScopedPass pass(rec, "barrier reduce");
+    {
+        auto& p = rec.context().pipeline("world/barrier_neighbours");
+        rec.dispatch_over(p, {{"classes", &t.classes}, {"neighbours", &t.neighbours}},
+                          barrier_level_params(t, 0), glm::uvec3(t.resolution));
+    }
     for (std::uint32_t k = 1; k <= t.sites.size(); ++k) {
         const shd::BarrierLevelParams params = barrier_level_params(t, k);
         const glm::uvec3 extent(params.level.y);
