@@ -111,16 +111,24 @@ void barrier_search_set(int lane, vec3 p, uint k, ivec3 origin, uint edge, BR_IN
     ivec3 block = ((ivec3(barrier_unpack_site(best)) + origin) >> ivec3(int(k))) - base;
     ivec3 from, to;
     barrier_search_box(p, block, k, origin, edge, barrier_site_reach(k), d2, from, to);
-    for (int dz = from.z; dz <= to.z; ++dz)
-        for (int dy = from.y; dy <= to.y; ++dy)
-            for (int dx = from.x; dx <= to.x; ++dx) {
-                uint site = br_barrier_sites_in(block + ivec3(dx, dy, dz))[lane];
-                float s2 = barrier_site_distance2(p, site);
-                if (s2 < d2) {
-                    d2 = s2;
-                    best = site;
-                }
-            }
+    // One loop over the box, x fastest (cheaper than three nested ones where a SIMD lane
+    // runs the loops of its neighbours' boxes too).
+    ivec3 extent = to - from + ivec3(1);
+    int count = extent.x * extent.y * extent.z;
+    ivec3 d = from;
+    for (int i = 0; i < count; ++i) {
+        uint site = br_barrier_sites_in(block + d)[lane];
+        float s2 = barrier_site_distance2(p, site);
+        if (s2 < d2) {
+            d2 = s2;
+            best = site;
+        }
+        bool row_done = d.x == to.x;
+        bool plane_done = row_done && d.y == to.y;
+        d.x = row_done ? from.x : d.x + 1;
+        d.y = plane_done ? from.y : (row_done ? d.y + 1 : d.y);
+        d.z = plane_done ? d.z + 1 : d.z;
+    }
 }
 
 // Voxel q of level k from the nearest sites of level k + 1 and level k's own sites: first

@@ -1,9 +1,12 @@
 #include "world/barrier_cpu.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 namespace brume::shd {
 namespace {
@@ -84,6 +87,29 @@ void for_each_voxel(std::uint32_t edge, F&& f) {
     for (std::uint32_t z = 0; z < edge; ++z)
         for (std::uint32_t y = 0; y < edge; ++y)
             for (std::uint32_t x = 0; x < edge; ++x) f(uvec3(x, y, z));
+}
+
+// for_each_voxel on all cores, a z slice at a time: the transform's voxels are independent
+// and each writes only its own output, so the result does not depend on the thread count or
+// the schedule.
+template <class F>
+void for_each_voxel_parallel(std::uint32_t edge, const F& f) {
+    std::atomic<std::uint32_t> next{0};
+    const auto work = [&] {
+        for (std::uint32_t z = next.fetch_add(1); z < edge; z = next.fetch_add(1))
+            for (std::uint32_t y = 0; y < edge; ++y)
+                for (std::uint32_t x = 0; x < edge; ++x) f(uvec3(x, y, z));
+    };
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned extra = edge < 16 ? 0u : std::min(cores, 64u) - 1u;
+    std::vector<std::thread> threads;
+    try {
+        for (unsigned i = 0; i < extra; ++i) threads.emplace_back(work);
+    } catch (const std::system_error&) {
+        // Fewer threads than asked for: the ones running and this one finish the slices.
+    }
+    work();
+    for (std::thread& t : threads) t.join();
 }
 
 // One axis of Felzenszwalb-Huttenlocher: g[i] = min_j (f[j] + (i - j)^2), over the entries
@@ -182,7 +208,7 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.sites = k == 1 ? nullptr : &sites[k - 2];
         e.sites_edge = shd::barrier_level_edge(n, k - 1);
         sites[k - 1].resize(std::size_t(edge) * edge * edge);
-        for_each_voxel(edge, [&](uvec3 q) {
+        for_each_voxel_parallel(edge, [&](uvec3 q) {
             sites[k - 1][index_of(glm::ivec3(q), edge)] = e.barrier_reduce_voxel(q, p);
         });
     }
@@ -193,7 +219,7 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.from_classes = true;
         e.classes = classes;
         e.sites_edge = n;
-        for_each_voxel(n, [&](uvec3 v) {
+        for_each_voxel_parallel(n, [&](uvec3 v) {
             neighbours[index_of(glm::ivec3(v), n)] = e.barrier_neighbours_voxel(glm::ivec3(v));
         });
     }
@@ -206,7 +232,7 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.sites = &sites[levels - 1];
         e.sites_edge = edge;
         nearest[levels].resize(std::size_t(edge) * edge * edge);
-        for_each_voxel(edge, [&](uvec3 q) {
+        for_each_voxel_parallel(edge, [&](uvec3 q) {
             nearest[levels][index_of(glm::ivec3(q), edge)] = e.barrier_coarse_voxel(q, p);
         });
     }
@@ -223,7 +249,7 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.neighbours = &neighbours;
         e.resolution = n;
         nearest[k].resize(std::size_t(edge) * edge * edge);
-        for_each_voxel(edge, [&](uvec3 q) {
+        for_each_voxel_parallel(edge, [&](uvec3 q) {
             nearest[k][index_of(glm::ivec3(q), edge)] =
                 k == 0 ? e.barrier_refine_seed_voxel(q, p) : e.barrier_refine_voxel(q, p);
         });
@@ -233,7 +259,7 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
     e.nearest = &nearest[0];
     e.nearest_edge = n;
     std::vector<glm::vec2> out(std::size_t(n) * n * n);
-    for_each_voxel(n, [&](uvec3 v) {
+    for_each_voxel_parallel(n, [&](uvec3 v) {
         const std::size_t i = index_of(glm::ivec3(v), n);
         out[i] =
             shd::barrier_signed_voxels(classes[i], e.barrier_jump_flood_voxel(v, n, 1, classes[i]));

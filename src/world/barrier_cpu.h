@@ -2,7 +2,8 @@
 // shaders/shared/barrier*_body.h, over every voxel) and the ground truth, an exact Euclidean
 // distance transform (Felzenszwalb and Huttenlocher 2012: separable lower envelopes of
 // parabolas, exact for squared distances between voxel centres). Used by the tests and the
-// benchmark; single-threaded.
+// benchmark; the transform's twin runs on all cores (its voxels are independent, so its
+// result does not depend on the threads), the seed's twin and the exact transform on one.
 #pragma once
 
 #include <cstdint>
