@@ -31,8 +31,9 @@
 //                                          (refine: level k + 1; jump flood: level 0)
 //   uvec4 br_barrier_neighbours_in(ivec3 v);  level 0's refine: the four sets' neighbour
 //                                          masks of voxel v (barrier_neighbour_sets)
-//   uint br_barrier_class_in(ivec3 v);     the neighbours pass: voxel v's class, 0 outside
-//                                          the box
+//   uint br_barrier_class_row_in(ivec3 v);  the neighbours pass: the classes of voxels
+//                                          v - (1, 0, 0), v and v + (1, 0, 0) in bytes 0, 1
+//                                          and 2 (0 outside the box)
 
 bool barrier_inside_level(ivec3 q, uint edge) {
     return q.x >= 0 && q.y >= 0 && q.z >= 0 && q.x < int(edge) && q.y < int(edge) &&
@@ -178,19 +179,21 @@ ivec3 barrier_neighbour_offset(int i) {
 }
 
 // The neighbours pass: which of voxel v's 27 neighbours (itself included) lie in the box
-// and in dangerous fog (x), and in deadly fog (y), from the classes (br_barrier_class_in: 0
-// outside the box).
+// and in dangerous fog (x), and in deadly fog (y), from the classes, three along x at a time
+// (br_barrier_class_row_in).
 uvec2 barrier_neighbours_voxel(ivec3 v) {
     uvec2 masks = uvec2(0u);
     int i = 0;
     for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                uint cls = br_barrier_class_in(v + ivec3(dx, dy, dz));
+        for (int dy = -1; dy <= 1; ++dy) {
+            uint row = br_barrier_class_row_in(v + ivec3(0, dy, dz));
+            for (int dx = 0; dx < 3; ++dx) {
+                uint cls = (row >> uint(8 * dx)) & 255u;
                 masks.x |= (cls & BARRIER_DANGEROUS) != 0u ? 1u << uint(i) : 0u;
                 masks.y |= (cls & BARRIER_DEADLY) != 0u ? 1u << uint(i) : 0u;
                 ++i;
             }
+        }
     return masks;
 }
 

@@ -12,7 +12,7 @@ layout(rgba32ui, set = 0, binding = 1) writeonly uniform uimage3D nearest;
 uvec4 br_barrier_sites_in(ivec3 q) { return imageLoad(sites, q); }
 uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // the search starts here
 uvec4 br_barrier_neighbours_in(ivec3 v) { return uvec4(0u); }  // level 0's refine only
-uint br_barrier_class_in(ivec3 v) { return 0u; }  // the neighbours pass only
+uint br_barrier_class_row_in(ivec3 v) { return 0u; }  // the neighbours pass only
 
 #include "shared/barrier_transform_body.h"
 

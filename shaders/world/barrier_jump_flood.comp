@@ -22,7 +22,7 @@ int tile_index(ivec3 t) { return (t.z * TILE + t.y) * TILE + t.x; }
 uvec4 br_barrier_sites_in(ivec3 q) { return barrier_own_sites(imageLoad(classes, q).r, uvec3(q)); }
 uvec4 br_barrier_nearest_in(ivec3 q) { return tile_nearest[tile_index(q - tile_origin())]; }
 uvec4 br_barrier_neighbours_in(ivec3 v) { return uvec4(0u); }  // level 0's refine only
-uint br_barrier_class_in(ivec3 v) { return 0u; }  // the neighbours pass only
+uint br_barrier_class_row_in(ivec3 v) { return 0u; }  // the neighbours pass only
 
 #include "shared/barrier_transform_body.h"
 

@@ -12,7 +12,7 @@ layout(rgba32ui, set = 0, binding = 1) writeonly uniform uimage3D sites;
 uvec4 br_barrier_sites_in(ivec3 q) { return barrier_own_sites(imageLoad(classes, q).r, uvec3(q)); }
 uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // reduce finds none
 uvec4 br_barrier_neighbours_in(ivec3 v) { return uvec4(0u); }  // level 0's refine only
-uint br_barrier_class_in(ivec3 v) { return 0u; }  // the neighbours pass only
+uint br_barrier_class_row_in(ivec3 v) { return 0u; }  // the neighbours pass only
 
 #include "shared/barrier_transform_body.h"
 

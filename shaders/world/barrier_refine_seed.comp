@@ -31,7 +31,7 @@ uvec4 br_barrier_nearest_in(ivec3 q) { return tile_coarser[tile_index(q - tile_o
 uvec4 br_barrier_neighbours_in(ivec3 v) {
     return barrier_neighbour_sets(imageLoad(neighbours, v).xy, v, params.level.w);
 }
-uint br_barrier_class_in(ivec3 v) { return 0u; }  // the neighbours pass only
+uint br_barrier_class_row_in(ivec3 v) { return 0u; }  // the neighbours pass only
 
 #include "shared/barrier_transform_body.h"
 

@@ -54,10 +54,15 @@ struct TransformEvaluator {
         if (!nearest) return uvec4(BARRIER_NO_SITE);
         return (*nearest)[index_of(q, nearest_edge)];
     }
-    uint br_barrier_class_in(ivec3 v) const {
-        const bool inside = glm::all(glm::greaterThanEqual(v, ivec3(0))) &&
-                            glm::all(glm::lessThan(v, ivec3(int(sites_edge))));
-        return inside ? classes[index_of(v, sites_edge)] : 0u;
+    uint br_barrier_class_row_in(ivec3 v) const {
+        uint row = 0u;
+        for (int dx = 0; dx < 3; ++dx) {
+            const ivec3 u = v + ivec3(dx - 1, 0, 0);
+            const bool inside = glm::all(glm::greaterThanEqual(u, ivec3(0))) &&
+                                glm::all(glm::lessThan(u, ivec3(int(sites_edge))));
+            if (inside) row |= uint(classes[index_of(u, sites_edge)]) << (8 * dx);
+        }
+        return row;
     }
     // Not const: it calls a function of the body.
     uvec4 br_barrier_neighbours_in(ivec3 v) {
