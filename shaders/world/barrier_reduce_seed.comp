@@ -4,7 +4,7 @@
 // (shared/barrier_transform_body.h).
 #include "shared/barrier.h"
 
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(local_size_x = 8, local_size_y = 4, local_size_z = 4) in;
 layout(push_constant) uniform Push { BarrierLevelParams params; };
 layout(r8ui, set = 0, binding = 0) readonly uniform uimage3D classes;
 layout(rgba32ui, set = 0, binding = 1) writeonly uniform uimage3D sites;
