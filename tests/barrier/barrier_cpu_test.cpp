@@ -1,6 +1,9 @@
-// The barrier's CPU side: the exact transform against brute force, the box's snapping and
-// its checks, the SNORM quantisation and the ground fog's shape.
+// The barrier's CPU side: the exact transform against brute force, the transform against its
+// plain search, the box's snapping and its checks, the SNORM quantisation and the ground
+// fog's shape.
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +14,118 @@
 #include "world/barrier_field.h"
 
 namespace brume {
+namespace shd {
 namespace {
+
+// The plain search over one level's inputs (barrier_plain_search_body.h).
+struct PlainSearch {
+    std::span<const std::uint8_t> classes;  // level 0's sites, when `from_classes`
+    const std::vector<uvec4>* sites = nullptr;
+    const std::vector<uvec4>* nearest = nullptr;
+    std::uint32_t sites_edge = 0, nearest_edge = 0;
+    bool from_classes = false;
+
+    static std::size_t index(ivec3 q, std::uint32_t edge) {
+        return (std::size_t(q.z) * edge + std::size_t(q.y)) * edge + std::size_t(q.x);
+    }
+    uvec4 br_barrier_sites_in(ivec3 q) const {
+        if (from_classes) return barrier_own_sites(classes[index(q, sites_edge)], uvec3(q));
+        return (*sites)[index(q, sites_edge)];
+    }
+    uvec4 br_barrier_nearest_in(ivec3 q) const {
+        if (!nearest) return uvec4(BARRIER_NO_SITE);
+        return (*nearest)[index(q, nearest_edge)];
+    }
+#include "barrier/barrier_plain_search_body.h"
+};
+
+template <class F>
+void for_each(std::uint32_t edge, F&& f) {
+    for (std::uint32_t z = 0; z < edge; ++z)
+        for (std::uint32_t y = 0; y < edge; ++y)
+            for (std::uint32_t x = 0; x < edge; ++x) f(uvec3(x, y, z));
+}
+
+// barrier_transform_cpu's passes with the plain search: the signed distances in voxels.
+std::vector<vec2> plain_transform(std::span<const std::uint8_t> classes, std::uint32_t n,
+                                  ivec3 origin) {
+    const auto levels = std::uint32_t(std::countr_zero(n / BARRIER_COARSEST));
+    auto params_of = [&](std::uint32_t k) {
+        BarrierLevelParams p{};
+        p.level = uvec4(k, barrier_level_edge(n, k), barrier_level_edge(n, k + 1), n);
+        p.origin = ivec4(origin, 0);
+        return p;
+    };
+    std::vector<std::vector<uvec4>> sites(levels), nearest(levels + 1);
+    for (std::uint32_t k = 1; k <= levels; ++k) {
+        PlainSearch e{classes, k == 1 ? nullptr : &sites[k - 2],
+                      nullptr, barrier_level_edge(n, k - 1),
+                      0,       k == 1};
+        const std::uint32_t edge = barrier_level_edge(n, k);
+        sites[k - 1].resize(std::size_t(edge) * edge * edge);
+        for_each(edge, [&](uvec3 q) {
+            sites[k - 1][PlainSearch::index(ivec3(q), edge)] =
+                e.barrier_reduce_voxel(q, params_of(k));
+        });
+    }
+    {
+        const std::uint32_t edge = barrier_level_edge(n, levels);
+        PlainSearch e{classes, &sites[levels - 1], nullptr, edge, 0, false};
+        nearest[levels].resize(std::size_t(edge) * edge * edge);
+        for_each(edge, [&](uvec3 q) {
+            nearest[levels][PlainSearch::index(ivec3(q), edge)] =
+                e.barrier_coarse_voxel(q, params_of(levels));
+        });
+    }
+    for (std::uint32_t k = levels; k-- > 0;) {
+        const std::uint32_t edge = barrier_level_edge(n, k);
+        PlainSearch e{classes, k == 0 ? nullptr : &sites[k - 1], &nearest[k + 1],
+                      edge,    barrier_level_edge(n, k + 1),     k == 0};
+        nearest[k].resize(std::size_t(edge) * edge * edge);
+        for_each(edge, [&](uvec3 q) {
+            nearest[k][PlainSearch::index(ivec3(q), edge)] =
+                e.barrier_refine_voxel(q, params_of(k));
+        });
+    }
+    PlainSearch e{classes, nullptr, &nearest[0], 0, n, false};
+    std::vector<vec2> out(std::size_t(n) * n * n);
+    for_each(n, [&](uvec3 v) {
+        vec4 d2;
+        e.barrier_jump_flood_voxel(v, n, 1, d2);
+        const std::size_t i = PlainSearch::index(ivec3(v), n);
+        out[i] = barrier_signed_voxels(classes[i], d2);
+    });
+    return out;
+}
+
+}  // namespace
+}  // namespace shd
+
+namespace {
+
+// What keeps the transform cheap (shared/barrier_transform_body.h: level 0's sites as masks,
+// only the sets a voxel is not in, searches that leave out blocks which cannot hold a nearer
+// site) must not change a site it chooses: its distances equal the plain search's bit for
+// bit, on every seed, with the box at three placements against the world's blocks.
+TEST(BarrierCpu, TransformEqualsItsPlainSearch) {
+    auto check = [](std::uint32_t n, const test::NamedPattern& p, glm::ivec3 origin) {
+        SCOPED_TRACE(p.name + " at " + std::to_string(n) + "^3");
+        const auto classes = test::pattern_classes(p.pattern, n);
+        const auto plain = shd::plain_transform(classes, n, origin);
+        const auto fast = world::barrier_transform_cpu(classes, n, origin);
+        ASSERT_EQ(plain.size(), fast.size());
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < plain.size(); ++i)
+            differ += std::memcmp(&plain[i], &fast[i], sizeof(glm::vec2)) != 0;
+        EXPECT_EQ(differ, 0u);
+    };
+    for (const auto& p : test::transform_patterns(32))
+        for (glm::ivec3 origin : {glm::ivec3(0), glm::ivec3(-13, -7, 11), glm::ivec3(5, -13, 2)})
+            check(32, p, origin);
+    for (const auto& p : test::transform_patterns(64))
+        if (p.name == "spheres" || p.name == "many small blobs")
+            check(64, p, glm::ivec3(3, -7, 11));
+}
 
 // Felzenszwalb-Huttenlocher is exact: against a search over every voxel of a 16^3 box, the
 // squared distances are integers in double, so the only difference is the float of the
