@@ -115,7 +115,7 @@ void barrier_search_set(int lane, vec3 p, uint k, ivec3 origin, uint edge, BR_IN
     // One loop over the box, x fastest (cheaper than three nested ones where a SIMD lane
     // runs the loops of its neighbours' boxes too).
     ivec3 extent = to - from + ivec3(1);
-    int count = extent.x * extent.y * extent.z;
+    int count = all(greaterThan(extent, ivec3(0))) ? extent.x * extent.y * extent.z : 0;
     ivec3 d = from;
     for (int i = 0; i < count; ++i) {
         uint site = br_barrier_sites_in(block + d)[lane];
