@@ -4,13 +4,15 @@
 // (shared/barrier_transform_body.h).
 #include "shared/barrier.h"
 
-layout(local_size_x = 4, local_size_y = 4, local_size_z = 4) in;
+layout(local_size_x = 8, local_size_y = 4, local_size_z = 4) in;
 layout(push_constant) uniform Push { BarrierLevelParams params; };
 layout(r8ui, set = 0, binding = 0) readonly uniform uimage3D classes;
 layout(rgba32ui, set = 0, binding = 1) writeonly uniform uimage3D sites;
 
 uvec4 br_barrier_sites_in(ivec3 q) { return barrier_own_sites(imageLoad(classes, q).r, uvec3(q)); }
 uvec4 br_barrier_nearest_in(ivec3 q) { return uvec4(BARRIER_NO_SITE); }  // reduce finds none
+uvec4 br_barrier_neighbours_in(ivec3 v) { return uvec4(0u); }  // level 0's refine only
+uint br_barrier_class_row_in(ivec3 v) { return 0u; }  // the neighbours pass only
 
 #include "shared/barrier_transform_body.h"
 

@@ -1,9 +1,12 @@
 #include "world/barrier_cpu.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 namespace brume::shd {
 namespace {
@@ -39,7 +42,8 @@ struct TransformEvaluator {
     std::span<const std::uint8_t> classes;  // when `from_classes`
     const std::vector<uvec4>* sites = nullptr;
     const std::vector<uvec4>* nearest = nullptr;
-    std::uint32_t sites_edge = 0, nearest_edge = 0;
+    const std::vector<uvec2>* neighbours = nullptr;  // level 0's refine
+    std::uint32_t sites_edge = 0, nearest_edge = 0, resolution = 0;
     bool from_classes = false;
 
     uvec4 br_barrier_sites_in(ivec3 q) const {
@@ -49,6 +53,20 @@ struct TransformEvaluator {
     uvec4 br_barrier_nearest_in(ivec3 q) const {
         if (!nearest) return uvec4(BARRIER_NO_SITE);
         return (*nearest)[index_of(q, nearest_edge)];
+    }
+    uint br_barrier_class_row_in(ivec3 v) const {
+        uint row = 0u;
+        for (int dx = 0; dx < 3; ++dx) {
+            const ivec3 u = v + ivec3(dx - 1, 0, 0);
+            const bool inside = glm::all(glm::greaterThanEqual(u, ivec3(0))) &&
+                                glm::all(glm::lessThan(u, ivec3(int(sites_edge))));
+            if (inside) row |= uint(classes[index_of(u, sites_edge)]) << (8 * dx);
+        }
+        return row;
+    }
+    // Not const: it calls a function of the body.
+    uvec4 br_barrier_neighbours_in(ivec3 v) {
+        return barrier_neighbour_sets((*neighbours)[index_of(v, resolution)], v, resolution);
     }
 
 #include "shared/barrier_transform_body.h"
@@ -64,6 +82,7 @@ namespace {
 using shd::index_of;
 using shd::SeedEvaluator;
 using shd::TransformEvaluator;
+using shd::uvec2;
 using shd::uvec3;
 using shd::uvec4;
 using shd::vec4;
@@ -73,6 +92,29 @@ void for_each_voxel(std::uint32_t edge, F&& f) {
     for (std::uint32_t z = 0; z < edge; ++z)
         for (std::uint32_t y = 0; y < edge; ++y)
             for (std::uint32_t x = 0; x < edge; ++x) f(uvec3(x, y, z));
+}
+
+// for_each_voxel on all cores, a z slice at a time: the transform's voxels are independent
+// and each writes only its own output, so the result does not depend on the thread count or
+// the schedule.
+template <class F>
+void for_each_voxel_parallel(std::uint32_t edge, const F& f) {
+    std::atomic<std::uint32_t> next{0};
+    const auto work = [&] {
+        for (std::uint32_t z = next.fetch_add(1); z < edge; z = next.fetch_add(1))
+            for (std::uint32_t y = 0; y < edge; ++y)
+                for (std::uint32_t x = 0; x < edge; ++x) f(uvec3(x, y, z));
+    };
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned extra = edge < 16 ? 0u : std::min(cores, 64u) - 1u;
+    std::vector<std::thread> threads;
+    try {
+        for (unsigned i = 0; i < extra; ++i) threads.emplace_back(work);
+    } catch (const std::system_error&) {
+        // Fewer threads than asked for: the ones running and this one finish the slices.
+    }
+    work();
+    for (std::thread& t : threads) t.join();
 }
 
 // One axis of Felzenszwalb-Huttenlocher: g[i] = min_j (f[j] + (i - j)^2), over the entries
@@ -171,8 +213,19 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.sites = k == 1 ? nullptr : &sites[k - 2];
         e.sites_edge = shd::barrier_level_edge(n, k - 1);
         sites[k - 1].resize(std::size_t(edge) * edge * edge);
-        for_each_voxel(edge, [&](uvec3 q) {
+        for_each_voxel_parallel(edge, [&](uvec3 q) {
             sites[k - 1][index_of(glm::ivec3(q), edge)] = e.barrier_reduce_voxel(q, p);
+        });
+    }
+    // level 0's neighbour masks.
+    std::vector<uvec2> neighbours(std::size_t(n) * n * n);
+    {
+        TransformEvaluator e;
+        e.from_classes = true;
+        e.classes = classes;
+        e.sites_edge = n;
+        for_each_voxel_parallel(n, [&](uvec3 v) {
+            neighbours[index_of(glm::ivec3(v), n)] = e.barrier_neighbours_voxel(glm::ivec3(v));
         });
     }
     // propagate: exact at the top, refined down.
@@ -184,7 +237,7 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.sites = &sites[levels - 1];
         e.sites_edge = edge;
         nearest[levels].resize(std::size_t(edge) * edge * edge);
-        for_each_voxel(edge, [&](uvec3 q) {
+        for_each_voxel_parallel(edge, [&](uvec3 q) {
             nearest[levels][index_of(glm::ivec3(q), edge)] = e.barrier_coarse_voxel(q, p);
         });
     }
@@ -198,9 +251,12 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
         e.sites_edge = edge;
         e.nearest = &nearest[k + 1];
         e.nearest_edge = p.level.z;
+        e.neighbours = &neighbours;
+        e.resolution = n;
         nearest[k].resize(std::size_t(edge) * edge * edge);
-        for_each_voxel(edge, [&](uvec3 q) {
-            nearest[k][index_of(glm::ivec3(q), edge)] = e.barrier_refine_voxel(q, p);
+        for_each_voxel_parallel(edge, [&](uvec3 q) {
+            nearest[k][index_of(glm::ivec3(q), edge)] =
+                k == 0 ? e.barrier_refine_seed_voxel(q, p) : e.barrier_refine_voxel(q, p);
         });
     }
     // jump flood, then the signed distances.
@@ -208,11 +264,10 @@ std::vector<glm::vec2> barrier_transform_cpu(std::span<const std::uint8_t> class
     e.nearest = &nearest[0];
     e.nearest_edge = n;
     std::vector<glm::vec2> out(std::size_t(n) * n * n);
-    for_each_voxel(n, [&](uvec3 v) {
-        vec4 d2;
-        e.barrier_jump_flood_voxel(v, n, 1, d2);
+    for_each_voxel_parallel(n, [&](uvec3 v) {
         const std::size_t i = index_of(glm::ivec3(v), n);
-        out[i] = shd::barrier_signed_voxels(classes[i], d2);
+        out[i] =
+            shd::barrier_signed_voxels(classes[i], e.barrier_jump_flood_voxel(v, n, 1, classes[i]));
     });
     return out;
 }
