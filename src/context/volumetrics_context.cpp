@@ -47,7 +47,7 @@ gpu::Image make_image(gpu::Context& ctx, const std::string& name, VkFormat forma
 
 bool needs_froxels(const VolumetricsFrame& frame) {
     return frame.media.height_fog.enabled || !frame.media.fog_volumes.empty() ||
-           frame.media.atmosphere.enabled;
+           frame.media.atmosphere.enabled || frame.media.shroud_ground_fog.enabled;
 }
 
 // Creates the atmosphere's tables or starts their update when the atmosphere, sun or moon

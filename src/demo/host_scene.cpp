@@ -106,8 +106,8 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     s.fog_volumes = scene.media.volumes;
     for (std::size_t i = 0; i < s.fog_volumes.size(); ++i)
         validate(s.fog_volumes[i], fmt::format("{}: fog volume {}", scene.source, i));
-    s.has_froxel_volume =
-        scene.media.height_fog.enabled || !scene.media.volumes.empty() || scene.atmosphere.enabled;
+    s.has_froxel_volume = scene.media.height_fog.enabled || !scene.media.volumes.empty() ||
+                          scene.atmosphere.enabled || scene.media.shroud_ground_fog.enabled;
 }
 
 HostScene::~HostScene() = default;
