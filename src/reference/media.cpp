@@ -9,7 +9,11 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "demo/host_reference.h"
 #include "froxel/froxel_volume.h"
+#include "scene/camera_path.h"
+#include "world/barrier_field.h"
+#include "world/barrier_world.h"
 #include "shared/froxel.h"
 #include "shared/phase.h"
 
@@ -449,9 +453,136 @@ MediumPoint VoxelFog::at(const glm::dvec3& p, int c) const {
 }
 
 // ---------------------------------------------------------------------------------------
+// The shroud's ground fog
+
+}  // namespace brume::reference
+
+namespace brume::shd {
+namespace {
+// The field's sampling body (shared/barrier_sample_body.h) over the exact distances, stored
+// as the GPU stores them: in units of the range, saturated at +-1.
+struct ExactBarrierField {
+    const std::vector<glm::vec2>* voxels = nullptr;
+    float scale = 1.0f;  // voxel / range
+    std::size_t edge = 0;
+    vec2 br_barrier_field_texel(ivec3 v) const {
+        const glm::vec2 d =
+            (*voxels)[(std::size_t(v.z) * edge + std::size_t(v.y)) * edge + std::size_t(v.x)];
+        return glm::clamp(d * scale, glm::vec2(-1.0f), glm::vec2(1.0f));
+    }
+#include "shared/barrier_sample_body.h"
+};
+}  // namespace
+}  // namespace brume::shd
+
+namespace brume::reference {
+
+ShroudGroundFog ShroudGroundFog::from_world(const Scene& scene,
+                                            const world::WorldVolumeField& field,
+                                            glm::vec3 camera) {
+    const world::BarrierSettings settings;  // the context's default (VolumetricsDesc::barrier)
+    const world::BarrierBox box = world::barrier_box_around(settings, camera, "shroud ground fog");
+    const std::uint32_t n = box.resolution;
+    const std::vector<glm::vec2> classification = world::barrier_classify_cpu(
+        world::barrier_classify_params(field.constants(), box.origin_voxel, n, box.voxel_m), field);
+    // The scene's geometry at the voxel centres, as the host voxelises it (host_occupancy).
+    const HostSceneData data = make_host_scene_data(scene);
+    shd::HostCpuEvaluator e;
+    e.data = &data;
+    const CameraState cam = camera_for_frame(scene, 0, 1, 1);
+    e.frame = make_frame_constants(scene, data, host_settings(Quality::ultra), cam, cam, 1, 1);
+    std::vector<float> occupancy(std::size_t(n) * n * n);
+    std::size_t i = 0;
+    for (std::uint32_t z = 0; z < n; ++z)
+        for (std::uint32_t y = 0; y < n; ++y)
+            for (std::uint32_t x = 0; x < n; ++x)
+                occupancy[i++] = shd::host_occupancy(e.scene_distance(shd::barrier_voxel_centre(
+                                                         box.origin_voxel, {x, y, z}, box.voxel_m)),
+                                                     box.voxel_m);
+    shd::BarrierSeedParams seed{};
+    seed.box_origin = glm::ivec4(box.origin_voxel, int(n));
+    seed.classification_map = glm::vec4(box.min_m(), 1.0f / box.voxel_m);
+    seed.classification_extent = glm::ivec4(glm::ivec3(int(n)), 0);
+    seed.occupancy_map = seed.classification_map;
+    seed.occupancy_extent = glm::ivec4(glm::ivec3(int(n)), 1);
+    seed.thresholds =
+        glm::vec4(settings.inside_density, settings.solid_occupancy, box.voxel_m, 0.0f);
+    const std::vector<std::uint8_t> classes = world::barrier_seed_cpu(
+        seed, {glm::ivec3(int(n)), classification}, {glm::ivec3(int(n)), occupancy});
+    ShroudGroundFog g;
+    g.exact =
+        std::make_shared<const std::vector<glm::vec2>>(world::barrier_exact_distances(classes, n));
+    g.box = world::barrier_query_params(box);
+    const ShroudGroundFogDesc& d = scene.media.shroud_ground_fog;
+    g.extinction = d.extinction_per_m;
+    g.height = d.height_m;
+    g.albedo = glm::dvec3(d.albedo);
+    g.phase = hg_phase(d.phase);
+    return g;
+}
+
+double ShroudGroundFog::density(const glm::dvec3& p) const {
+    shd::ExactBarrierField f{exact.get(), box.field.x / box.field.y, std::size_t(box.box_origin.w)};
+    const glm::vec3 q(p), up = q + glm::vec3(0.0f, box.field.x, 0.0f);
+    if (!f.barrier_within_box(box, q) || !f.barrier_within_box(box, up)) return 0.0;
+    return double(shd::barrier_ground_fog(f.barrier_distance_at(box, q).x,
+                                          f.barrier_distance_at(box, up).x, box.field.x,
+                                          float(height)));
+}
+
+Interval ShroudGroundFog::clip(const Ray& ray, double t0, double t1) const {
+    // The box less its top voxel (the fog reads the field one voxel up).
+    const double v = box.field.x;
+    const glm::dvec3 lo = glm::dvec3(glm::ivec3(box.box_origin)) * v;
+    const glm::dvec3 hi = lo + glm::dvec3(double(box.box_origin.w) * v) - glm::dvec3(0.0, v, 0.0);
+    for (int a = 0; a < 3; ++a) {
+        if (ray.d[a] == 0.0) {
+            if (ray.o[a] < lo[a] || ray.o[a] > hi[a]) return {};
+            continue;
+        }
+        const double ta = (lo[a] - ray.o[a]) / ray.d[a], tb = (hi[a] - ray.o[a]) / ray.d[a];
+        t0 = std::max(t0, std::min(ta, tb));
+        t1 = std::min(t1, std::max(ta, tb));
+    }
+    return {t0, t1};
+}
+
+double ShroudGroundFog::optical_depth(const Ray& ray, double t0, double t1, int) const {
+    const Interval in = clip(ray, t0, t1);
+    if (in.empty()) return 0.0;
+    // 4-point Gauss-Legendre on pieces of a quarter voxel: the density is trilinear between
+    // voxel centres times an exponential of it, smooth on such pieces.
+    static constexpr double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                    0.8611363115940526};
+    static constexpr double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                    0.3478548451374538};
+    const double piece = 0.25 * box.field.x;
+    const auto pieces = std::size_t(std::ceil((in.t1 - in.t0) / piece));
+    const double h = (in.t1 - in.t0) / double(std::max<std::size_t>(pieces, 1));
+    double tau = 0.0;
+    for (std::size_t k = 0; k < pieces; ++k) {
+        const double mid = in.t0 + (double(k) + 0.5) * h;
+        for (int j = 0; j < 4; ++j) tau += w[j] * density(ray.at(mid + 0.5 * h * x[j]));
+    }
+    return tau * 0.5 * h * extinction;
+}
+
+double ShroudGroundFog::majorant(const Ray& ray, double t0, double t1, int) const {
+    return clip(ray, t0, t1).empty() ? 0.0 : extinction;  // the density is at most 1
+}
+
+MediumPoint ShroudGroundFog::at(const glm::dvec3& p, int c) const {
+    const double sigma_t = extinction * density(p);
+    MediumPoint m;
+    m.sigma_s = albedo[c] * sigma_t;
+    m.sigma_a = sigma_t - m.sigma_s;
+    return m;
+}
+
+// ---------------------------------------------------------------------------------------
 // The set
 
-MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
+MediaSet MediaSet::from_scene(const Scene& scene, double time_s, std::optional<glm::vec3> camera) {
     MediaSet set;
     const auto& fog = scene.media.height_fog;
     if (fog.enabled && fog.density_per_m > 0.0f) {
@@ -520,8 +651,13 @@ MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
         VoxelFogBuildOptions build;
         build.camera = scene.camera.position;
         // Isotropic: a fog material has no phase of its own.
-        set.media_.push_back(VoxelFog::from_field(
-            build_voxel_fog_world(scene, WorldVolumeSettings{}, build).field, hg_phase({})));
+        std::shared_ptr<const world::WorldVolumeField> field =
+            build_voxel_fog_world(scene, WorldVolumeSettings{}, build).field;
+        set.media_.push_back(VoxelFog::from_field(field, hg_phase({})));
+        // The shroud's ground fog exists only where the world has harmful fog.
+        if (scene.media.shroud_ground_fog.enabled)
+            set.media_.push_back(
+                ShroudGroundFog::from_world(scene, *field, camera.value_or(scene.camera.position)));
     }
     // One share table per distinct phase function.
     std::map<Phase, std::vector<double>> tables;
@@ -650,6 +786,12 @@ std::vector<Segment> MediaSet::segments(const Ray& ray, double t0, double t1, in
                     cuts.push_back(t);
         } else if (const auto* x = std::get_if<VoxelFog>(&m)) {
             const Interval in = x->clip(ray, t0, t1);
+            if (!in.empty()) {
+                cuts.push_back(in.t0);
+                cuts.push_back(in.t1);
+            }
+        } else if (const auto* g = std::get_if<ShroudGroundFog>(&m)) {
+            const Interval in = g->clip(ray, t0, t1);
             if (!in.empty()) {
                 cuts.push_back(in.t0);
                 cuts.push_back(in.t1);

@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <variant>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "brume/scene.h"
+#include "shared/barrier.h"
 #include "world/world_volume_field.h"
 
 namespace brume::reference {
@@ -135,7 +137,31 @@ struct VoxelFog {
     MediumPoint at(const glm::dvec3& p, int c) const;
 };
 
-using Medium = std::variant<HomogeneousVolume, HeightFog, AtmosphereLayer, VoxelFog>;
+// The shroud's ground fog (talk: "Barrier": "ground fog in the shroud for free"; the scene's
+// ShroudGroundFogDesc): extinction x shd::barrier_ground_fog of the barrier field around the
+// camera, here the exact Euclidean transform (world/barrier_cpu.h) of the classes the GPU
+// seeds: the world volume's classification at the voxel centres (barrier_classify_cpu) and the
+// scene's geometry there (solid where its signed distance is <= 0, as the host voxelises it).
+// Read through the same sampling body as the GPU's (trilinear between voxel centres, within
+// the box). Its optical depth is 4-point Gauss-Legendre on pieces of a quarter voxel.
+struct ShroudGroundFog {
+    std::shared_ptr<const std::vector<glm::vec2>> exact;  // signed distances (voxels), x fastest
+    shd::BarrierQueryParams box{};                        // the field's box and range
+    double extinction = 0.0, height = 2.0;
+    glm::dvec3 albedo{0.9};
+    Phase phase;
+
+    static ShroudGroundFog from_world(const Scene& scene, const world::WorldVolumeField& field,
+                                      glm::vec3 camera);
+    double density(const glm::dvec3& p) const;  // in [0, 1]
+    Interval clip(const Ray& ray, double t0, double t1) const;
+    double optical_depth(const Ray& ray, double t0, double t1, int c) const;
+    double majorant(const Ray& ray, double t0, double t1, int c) const;
+    MediumPoint at(const glm::dvec3& p, int c) const;
+};
+
+using Medium =
+    std::variant<HomogeneousVolume, HeightFog, AtmosphereLayer, VoxelFog, ShroudGroundFog>;
 
 // Piece of a ray with one majorant (for delta and ratio tracking).
 struct Segment {
@@ -146,7 +172,10 @@ class MediaSet {
 public:
     // Throws brume::Error naming any medium of the scene it cannot represent.
     // time_s: the scene time (frame / fps) that scrolls density textures.
-    static MediaSet from_scene(const Scene& scene, double time_s = 0.0);
+    // camera: where the barrier field (the shroud's ground fog) is centred; the scene's
+    // camera when not given.
+    static MediaSet from_scene(const Scene& scene, double time_s = 0.0,
+                               std::optional<glm::vec3> camera = std::nullopt);
 
     bool empty() const { return media_.empty(); }
     // Adds a medium that does not come from the scene file (the world volume's voxel fog).

@@ -373,10 +373,11 @@ World make_world(const Scene& scene, const Options& options) {
     w.scene.camera.jitter = false;  // pixel centres, like the real-time path
     w.width = options.width ? options.width : scene.output.width;
     w.height = options.height ? options.height : scene.output.height;
-    w.media = MediaSet::from_scene(scene, double(options.frame) / double(scene.camera.fps));
+    const CameraState cam = camera_for_frame(w.scene, options.frame, w.width, w.height);
+    w.media =
+        MediaSet::from_scene(scene, double(options.frame) / double(scene.camera.fps), cam.position);
     w.geometry = make_host_scene_data(scene);
     HostSettings settings = host_settings(Quality::ultra);
-    const CameraState cam = camera_for_frame(w.scene, options.frame, w.width, w.height);
     w.frame = make_frame_constants(w.scene, w.geometry, settings, cam, cam, w.width, w.height);
     // Tight, long traces: the reference's geometry must not be the approximation.
     w.frame.counts.z = 2048;

@@ -17,6 +17,8 @@
 #include "froxel/froxel_cpu.h"
 #include "froxel/froxel_volume.h"
 #include "io/gpu_readback.h"
+#include "demo/host_reference.h"
+#include "reference/media.h"
 #include "world/world_gpu_rig.h"
 
 namespace brume {
@@ -24,7 +26,9 @@ namespace {
 
 class BarrierGroundFogGpu : public test::GpuTest {};
 
-TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
+// A dangerous shroud (a soft sphere of radius 40 m, its centre 10 m up) on flat ground, its
+// ground fog on, the camera inside it looking down along the ground.
+Scene shroud_on_ground() {
     const std::filesystem::path folder =
         std::filesystem::temp_directory_path() / "brume-barrier-ground-fog";
     std::filesystem::create_directories(folder);
@@ -55,8 +59,11 @@ TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
     s.media.shroud_ground_fog.extinction_per_m = 0.2f;
     s.media.shroud_ground_fog.height_m = 2.0f;
     s.media.shroud_ground_fog.phase = {0.5f, 0.0f, 0.0f};
-    HostScene host(ctx(), s, s.output.width, s.output.height);
-    host.set_volumetric_shadow(false);
+    return s;
+}
+
+// Runs frames until the world is written (its model tiles load on a thread).
+std::uint32_t until_written(HostScene& host) {
     VolumetricsContext& vc = *host.state().volumetrics;
     std::uint32_t frame = 0;
     for (; frame < 200; ++frame) {
@@ -65,6 +72,15 @@ TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
         if (st.dirty_cells == 0 && st.own_tiles + st.uniform_cells > 0) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    return frame;
+}
+
+TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
+    const Scene s = shroud_on_ground();
+    HostScene host(ctx(), s, s.output.width, s.output.height);
+    host.set_volumetric_shadow(false);
+    VolumetricsContext& vc = *host.state().volumetrics;
+    const std::uint32_t frame = until_written(host);
     ASSERT_LT(frame, 200u) << "the world was never written";
     // One frame more without history, so that populate is a plain evaluation.
     host.reset_history();
@@ -134,6 +150,61 @@ TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
     EXPECT_GT(fogged, 50u);
     EXPECT_GT(closed, 30u);
     EXPECT_LT(worst_closed, 2e-3f);
+}
+
+// The brute-force march (per pixel, the media at each step's point) against the reference's
+// medium (reference/media.h, ShroudGroundFog: the exact transform of the same classes,
+// Gauss-Legendre): the transmittance to the ground along every pixel's ray. Allowed: the
+// march's quadrature error, measured as twice its change from 256 to 512 steps; the half
+// float of the layer (2^-11 relative); and the transform against the exact one, which over
+// flat ground agree exactly and differ only near the shroud's surface, where the ground fog
+// is 0 (1e-4).
+TEST_F(BarrierGroundFogGpu, TheMarchedGroundFogMatchesTheReference) {
+    const Scene s = shroud_on_ground();
+    HostScene host(ctx(), s, s.output.width, s.output.height);
+    host.set_volumetric_shadow(false);
+    const std::uint32_t frame = until_written(host);
+    ASSERT_LT(frame, 200u) << "the world was never written";
+    auto march = [&](std::uint32_t steps, std::uint32_t at) {
+        host.set_fog_brute_force(steps);
+        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, at, nullptr); });
+        return io::read_image_rgba(ctx(), host.fog_transmittance());
+    };
+    const io::ImageRGBA32F t256 = march(256, frame + 1), t512 = march(512, frame + 2);
+    const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host.depth());
+    const reference::MediaSet set = reference::MediaSet::from_scene(s, 0.0, s.camera.position);
+    const reference::ShroudGroundFog* ground = nullptr;
+    for (const auto& m : set.media())
+        if (const auto* g = std::get_if<reference::ShroudGroundFog>(&m)) ground = g;
+    ASSERT_NE(ground, nullptr);
+    shd::HostCpuEvaluator e;
+    e.frame = host.state().constants;
+    double worst = 0.0, darkest = 1.0;
+    std::size_t fogged = 0;
+    for (std::uint32_t y = 0; y < s.output.height; ++y)
+        for (std::uint32_t x = 0; x < s.output.width; ++x) {
+            glm::vec3 o, dir;
+            e.camera_ray(glm::vec2(x, y) + 0.5f, o, dir);
+            const float d = depth.at(x, y)[0];
+            const double t_end = d > 0.0f
+                                     ? double(e.frame.camera_position.w / d) /
+                                           double(glm::dot(dir, glm::vec3(e.frame.camera_forward)))
+                                     : 500.0;
+            reference::Ray ray{glm::dvec3(o), glm::normalize(glm::dvec3(dir))};
+            const double want = std::exp(-ground->optical_depth(ray, 0.0, t_end, 0));
+            const double got = t256.at(x, y)[0];
+            const double allowed =
+                2.0 * std::abs(double(t512.at(x, y)[0]) - got) + std::ldexp(1.0, -11) * want + 1e-4;
+            worst = std::max(worst, std::abs(got - want) / allowed);
+            fogged += want < 0.99;
+            darkest = std::min(darkest, want);
+        }
+    std::printf(
+        "marched ground fog vs the reference: worst %.2f of the bound, %zu pixels in "
+        "it, the darkest T %.3f\n",
+        worst, fogged, darkest);
+    EXPECT_LT(worst, 1.0);
+    EXPECT_GT(fogged, std::size_t(s.output.width) * s.output.height / 4);
 }
 
 }  // namespace
