@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "brume/barrier.h"
 #include "brume/fog_world.h"
 
 namespace brume {
@@ -188,6 +189,11 @@ struct MediaDesc {
     // Voxel fog: baked models placed in the world volume (brume/fog_world.h); a scene file's
     // model paths are resolved against its folder.
     std::vector<FogInstanceDesc> fog_instances;
+    // The world volume's grid and budgets, and the barrier field classified from it: they
+    // describe the voxel fog's world, so they sit beside its instances (VolumetricsDesc::world
+    // and ::barrier take them as they are).
+    WorldVolumeSettings world;
+    BarrierDesc barrier;
 };
 
 enum class Quality : std::uint32_t { low = 0, medium = 1, high = 2, ultra = 3 };

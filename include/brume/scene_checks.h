@@ -86,6 +86,14 @@ public:
         }
     }
 
+    // An unsigned count that may exceed std::int64_t (a byte budget).
+    void count(std::string_view key, std::uint64_t v) const {
+        const Range& range = s_.key(key).range;
+        if (!in_range(double(v), range)) {
+            r_.fail({key}, std::to_string(v) + " is outside " + range_text(range));
+        }
+    }
+
     void vec3(std::string_view key, const glm::vec3& v) const {
         if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
             r_.fail({key}, "not finite");
@@ -489,6 +497,59 @@ inline void check(const FogInstanceDesc& d, const Report& r) {
     }
     f.number("scale", d.scale);
     check(d.material, Under(r, {"material"}));
+}
+
+// The same rules as world::check_world_settings (src/world/world_settings.cpp), which the
+// volumetrics context runs on VolumetricsDesc::world; the limits are asserted equal there.
+inline void check(const WorldVolumeSettings& w, const Report& r) {
+    const detail::Fields f(r, sections::world_volume);
+    const Range& axis = sections::world_volume.key("cells").range;
+    for (int a = 0; a < 3; ++a) {
+        if (!in_range(double(w.cells[a]), axis)) {
+            r.fail({"cells", a}, std::to_string(w.cells[a]) + " is outside " + range_text(axis));
+        }
+    }
+    const std::uint64_t cells = std::uint64_t{w.cells.x} * w.cells.y * w.cells.z;
+    if (cells > k_max_world_cells) {
+        r.fail({"cells"}, std::to_string(w.cells.x) + " x " + std::to_string(w.cells.y) + " x " +
+                              std::to_string(w.cells.z) + " = " + std::to_string(cells) +
+                              " cells; at most " + std::to_string(k_max_world_cells) +
+                              " (the CPU grid holds ~40 bytes a cell)");
+    }
+    f.number("cell_size", w.cell_size_m);
+    f.vec3("origin", w.origin_m);
+    f.integer("atlas_tiles", w.atlas_tiles);
+    f.integer("tile_updates_per_frame", w.tile_updates_per_frame);
+    f.integer("max_instances", w.max_instances);
+    f.count("model_cache_bytes", w.model_cache_bytes);
+    f.integer("model_tile_loads_per_frame", w.model_tile_loads_per_frame);
+    // A frame's loads stay resident until the GPU has copied them, and the next frame's must
+    // fit beside them, or tiles would be dropped before their use.
+    const std::uint64_t least = 2ull * w.model_tile_loads_per_frame * k_world_model_tile_bytes;
+    if (w.model_cache_bytes < least) {
+        r.fail(
+            {r.given({"model_cache_bytes"}) ? "model_cache_bytes" : "model_tile_loads_per_frame"},
+            "the model cache (model_cache_bytes = " + std::to_string(w.model_cache_bytes) +
+                ") must hold two frames of model_tile_loads_per_frame = " +
+                std::to_string(w.model_tile_loads_per_frame) + " tiles of " +
+                std::to_string(k_world_model_tile_bytes) + " bytes: at least " +
+                std::to_string(least));
+    }
+}
+
+// The same rules as world::check_barrier_settings (src/world/barrier_field.cpp), which the
+// volumetrics context runs on VolumetricsDesc::barrier.
+inline void check(const BarrierDesc& b, const Report& r) {
+    const detail::Fields f(r, sections::barrier);
+    f.integer("resolution", b.resolution);
+    if ((b.resolution & (b.resolution - 1u)) != 0u) {
+        r.fail({"resolution"}, std::to_string(b.resolution) +
+                                   " is not a power of two (the distance transform halves the "
+                                   "box level by level)");
+    }
+    f.number("voxel_size", b.voxel_m);
+    f.number("inside_density", b.inside_density);
+    f.number("solid_occupancy", b.solid_occupancy);
 }
 
 inline void check(const OutputDesc& o, const Report& r) {

@@ -11,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <span>
@@ -152,6 +153,22 @@ inline constexpr double k_max_fog_instance_scale = 1.0e3;
 // The detail noise's channels (shaders/shared/detail_noise.h: DETAIL_NOISE_CHANNELS; the world
 // library checks that they agree): a material's noise type picks one.
 inline constexpr int k_detail_noise_channels = 4;
+// The world volume's grid and budgets (brume/fog_world.h: WorldVolumeSettings), the limits of
+// world::check_world_settings (src/world/world_settings.h, which asserts that they agree): the
+// indirection is a 3D image of at most 1024 cells an axis, the CPU grid ~40 bytes a cell
+// (2^22 cells ~170 MiB), a tile address has 15 bits (the all-ones value kept free), and the
+// model tile cache must hold two frames of loads of 4 KiB tiles.
+inline constexpr double k_max_world_cells_per_axis = 1024.0;
+inline constexpr std::uint64_t k_max_world_cells = std::uint64_t{1} << 22;
+inline constexpr double k_max_world_atlas_tiles = 32767.0;
+inline constexpr std::uint64_t k_world_model_tile_bytes = 4096;
+// A byte count in a JSON number: integers are exact in a double up to 2^53 (8 PiB).
+inline constexpr double k_max_exact_integer = 9007199254740992.0;
+// The barrier field (brume/barrier.h: BarrierDesc), the limits of world::check_barrier_settings
+// (asserted there too): a power of two of voxels along an edge, from 16 (the transform's
+// coarsest level) to 256 (its 10-bit packed sites).
+inline constexpr double k_min_barrier_resolution = 16.0;
+inline constexpr double k_max_barrier_resolution = 256.0;
 // A rotation's quaternion must be unit length to this: float rounding of a normalised or
 // composed quaternion is ~1e-7 per operation; beyond this it would scale the model too.
 inline constexpr double k_max_quaternion_length_error = 1.0e-3;
@@ -406,6 +423,8 @@ inline constexpr Key k_media[] = {
     nullable(object("height_fog", "height_fog")),
     array("volumes", "medium_box medium_sphere", closed(0.0, SceneLimits::max_medium_volumes)),
     array("fog_instances", "fog_instance", closed(0.0, SceneLimits::max_fog_instances)),
+    object("world", "world_volume"),
+    object("barrier", "barrier"),
 };
 
 // A fog model instance: the baked model (a path relative to the scene file), its placement
@@ -426,6 +445,28 @@ inline constexpr Key k_fog_material[] = {
     number("noise_scale", open_closed(0.0, k_max_coord)),
     number("noise_strength", closed(0.0, 1.0)),
     choice("danger", "none dangerous deadly"),
+};
+
+// The world volume's grid and budgets (WorldVolumeSettings; the talk's by default). "cells" is
+// three whole numbers (checked while read), "cell_size" the edge of one cell (one tile).
+inline constexpr Key k_world_volume[] = {
+    vec3("cells", closed(1.0, k_max_world_cells_per_axis)),
+    number("cell_size", k_size),
+    vec3("origin", k_coord),
+    integer("atlas_tiles", closed(1.0, k_max_world_atlas_tiles)),
+    integer("tile_updates_per_frame", closed(1.0, k_max_uint32)),
+    integer("max_instances", closed(1.0, k_max_uint32)),
+    integer("model_cache_bytes", closed(1.0, k_max_exact_integer)),
+    integer("model_tile_loads_per_frame", closed(1.0, k_max_uint32)),
+};
+
+// The barrier field around the camera (BarrierDesc; the talk's 128^3 at 1 m by default).
+inline constexpr Key k_barrier[] = {
+    boolean("enabled"),
+    integer("resolution", closed(k_min_barrier_resolution, k_max_barrier_resolution)),
+    number("voxel_size", k_size),
+    number("inside_density", open_closed(0.0, std::numeric_limits<double>::infinity())),
+    number("solid_occupancy", open_closed(0.0, 1.0)),
 };
 
 inline constexpr Key k_height_fog[] = {
@@ -516,6 +557,8 @@ inline constexpr Section fog_instance{"fog_instance", "/media/fog_instances/*",
                                       keys::k_fog_instance};
 inline constexpr Section fog_material{"fog_material", "/media/fog_instances/*/material",
                                       keys::k_fog_material};
+inline constexpr Section world_volume{"world_volume", "/media/world", keys::k_world_volume};
+inline constexpr Section barrier{"barrier", "/media/barrier", keys::k_barrier};
 inline constexpr Section output{"output", "/output", keys::k_output};
 // Every section, the top level first.
 inline constexpr const Section* k_all[] = {
@@ -544,6 +587,8 @@ inline constexpr const Section* k_all[] = {
     &density_texture,
     &fog_instance,
     &fog_material,
+    &world_volume,
+    &barrier,
     &output,
 };
 inline std::span<const Section* const> all() {

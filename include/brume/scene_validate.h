@@ -95,6 +95,12 @@ inline void validate(const FogMaterial& material, const std::string& where) {
 inline void validate(const FogInstanceDesc& instance, const std::string& where) {
     scene::detail::validate_with_fields(instance, where);
 }
+inline void validate(const WorldVolumeSettings& world, const std::string& where) {
+    scene::detail::validate_with_fields(world, where);
+}
+inline void validate(const BarrierDesc& barrier, const std::string& where) {
+    scene::detail::validate_with_fields(barrier, where);
+}
 inline void validate(const OutputDesc& output, const std::string& where) {
     scene::detail::validate_with_fields(output, where);
 }

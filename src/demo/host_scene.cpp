@@ -97,6 +97,9 @@ HostScene::HostScene(gpu::Context& context, const Scene& scene, std::uint32_t wi
     desc.depth_convention = DepthConvention::reverse_z_infinite;
     desc.depth_format = VK_FORMAT_R32_SFLOAT;
     desc.color_format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    // The scene's world volume and barrier field settings (media.world, media.barrier).
+    desc.world = scene.media.world;
+    desc.barrier = scene.media.barrier;
     s.volumetrics = VolumetricsContext::create(desc);
     // The scene's voxel fog: its fog model instances placed in the context's world volume
     // (all or none; each named by the file and its index on error).

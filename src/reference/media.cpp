@@ -515,13 +515,13 @@ MediaSet MediaSet::from_scene(const Scene& scene, double time_s) {
         if (glm::length(ozone.sigma_a) > 0.0) set.media_.push_back(ozone);
     }
     if (!scene.media.fog_instances.empty()) {
-        // The world volume as the GPU builds it, at the default grid (the scene file has no
-        // key for it), written nearest the camera first as a frame's updates are.
+        // The world volume as the GPU builds it, on the scene's grid (media.world), written
+        // nearest the camera first as a frame's updates are.
         VoxelFogBuildOptions build;
         build.camera = scene.camera.position;
         // Isotropic: a fog material has no phase of its own.
         set.media_.push_back(VoxelFog::from_field(
-            build_voxel_fog_world(scene, WorldVolumeSettings{}, build).field, hg_phase({})));
+            build_voxel_fog_world(scene, scene.media.world, build).field, hg_phase({})));
     }
     // One share table per distinct phase function.
     std::map<Phase, std::vector<double>> tables;

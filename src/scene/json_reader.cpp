@@ -303,6 +303,10 @@ void Obj::opt(std::string_view key, std::uint32_t& out) const {
     if (const json* v = find(key))
         out = static_cast<std::uint32_t>(read_integer(ctx_, *v, child(key), k.range));
 }
+void Obj::opt(std::string_view key, std::uint64_t& out) const {
+    const Key& k = key_of(key, {Kind::integer});
+    if (const json* v = find(key)) out = read_integer(ctx_, *v, child(key), k.range);
+}
 float Obj::req_float(std::string_view key) const {
     return read_float(ctx_, require(key), child(key), key_of(key, {Kind::number}).range);
 }

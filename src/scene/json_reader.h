@@ -138,6 +138,7 @@ public:
     void opt(std::string_view key, glm::vec3& out) const;
     void opt(std::string_view key, bool& out) const;
     void opt(std::string_view key, std::uint32_t& out) const;
+    void opt(std::string_view key, std::uint64_t& out) const;
     float req_float(std::string_view key) const;
     double req_double(std::string_view key) const;
     glm::vec3 req_vec3(std::string_view key) const;

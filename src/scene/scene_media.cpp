@@ -180,6 +180,45 @@ void parse_fog_instance(const Obj& o, FogInstanceDesc& d, const std::string& bas
     check(d, reader::FileReport(o));
 }
 
+// "world": the world volume's grid and budgets; every key optional (the talk's defaults).
+void parse_world_volume(const Obj& o, WorldVolumeSettings& w) {
+    const reader::Ctx& ctx = o.ctx();
+    o.allow();
+    if (const reader::json* v = o.find("cells")) {
+        const glm::vec3 cells =
+            reader::read_vec3(ctx, *v, o.child("cells"), sections::world_volume.key("cells").range);
+        reader::ReadLog::note(o.section(), "cells");
+        // Whole cells, written as integers: 43.0 is refused as an integer key's 960.0 is.
+        for (std::size_t i = 0; i < 3; ++i) {
+            if (!(*v)[i].is_number_integer()) {
+                ctx.fail(reader::index_pointer(o.child("cells"), i),
+                         "must be a whole number of cells, written as an integer (got " +
+                             reader::describe((*v)[i]) + ")");
+            }
+        }
+        w.cells = glm::uvec3(cells);
+    }
+    o.opt("cell_size", w.cell_size_m);
+    o.opt("origin", w.origin_m);
+    o.opt("atlas_tiles", w.atlas_tiles);
+    o.opt("tile_updates_per_frame", w.tile_updates_per_frame);
+    o.opt("max_instances", w.max_instances);
+    o.opt("model_cache_bytes", w.model_cache_bytes);
+    o.opt("model_tile_loads_per_frame", w.model_tile_loads_per_frame);
+    check(w, reader::FileReport(o));
+}
+
+// "barrier": the barrier field around the camera; every key optional (the talk's defaults).
+void parse_barrier(const Obj& o, BarrierDesc& b) {
+    o.allow();
+    o.opt("enabled", b.enabled);
+    o.opt("resolution", b.resolution);
+    o.opt("voxel_size", b.voxel_m);
+    o.opt("inside_density", b.inside_density);
+    o.opt("solid_occupancy", b.solid_occupancy);
+    check(b, reader::FileReport(o));
+}
+
 }  // namespace
 
 glm::quat fog_instance_rotation(glm::vec3 degrees) {
@@ -209,6 +248,17 @@ void parse_media(const Obj& o, MediaDesc& media, const std::string& base_dir) {
                 Obj(ctx, (*instances)[i], reader::index_pointer(ptr, i), sections::fog_instance),
                 media.fog_instances[i], base_dir);
         }
+    }
+    if (const reader::json* v = o.find("world"))
+        parse_world_volume(Obj(ctx, *v, o.child("world"), sections::world_volume), media.world);
+    if (const reader::json* v = o.find("barrier"))
+        parse_barrier(Obj(ctx, *v, o.child("barrier"), sections::barrier), media.barrier);
+    // The world refuses a spawn past its limit; the file is told so when it is read.
+    if (media.fog_instances.size() > media.world.max_instances) {
+        ctx.fail(o.child("fog_instances"), "holds " + std::to_string(media.fog_instances.size()) +
+                                               " fog instances, more than world.max_instances = " +
+                                               std::to_string(media.world.max_instances) +
+                                               (o.has("world") ? "" : " (the default)"));
     }
     const reader::json* volumes = o.find("volumes");
     if (volumes == nullptr) return;

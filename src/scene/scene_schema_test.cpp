@@ -323,7 +323,12 @@ TEST(SceneSchema, EveryAcceptedKeyIsRead) {
         "fog_instances": [
           {"model": "fog.brumefog", "position": [1, 2, 3], "rotation": [10, 20, 30], "scale": 2,
            "material": {"albedo": [0.9, 0.8, 0.7], "extinction": 0.1, "noise_type": 2, "noise_scale": 64,
-                        "noise_strength": 0.5, "danger": "deadly"}}]},
+                        "noise_strength": 0.5, "danger": "deadly"}}],
+        "world": {"cells": [8, 4, 8], "cell_size": 120, "origin": [-480, -120, -480], "atlas_tiles": 512,
+                  "tile_updates_per_frame": 8, "max_instances": 16, "model_cache_bytes": 8388608,
+                  "model_tile_loads_per_frame": 64},
+        "barrier": {"enabled": false, "resolution": 64, "voxel_size": 2, "inside_density": 0.25,
+                    "solid_occupancy": 0.75}},
       "quality": "ultra",
       "output": {"width": 64, "height": 32, "frames": 2}
     })";

@@ -258,6 +258,22 @@ std::string write_scene_json(const Scene& scene) {
                {"danger", danger_names[std::min(static_cast<std::uint32_t>(m.danger), 2u)]}}}});
     }
 
+    const WorldVolumeSettings& w = scene.media.world;
+    media["world"] = {{"cells", {w.cells.x, w.cells.y, w.cells.z}},
+                      {"cell_size", shortest(w.cell_size_m)},
+                      {"origin", vec(w.origin_m)},
+                      {"atlas_tiles", w.atlas_tiles},
+                      {"tile_updates_per_frame", w.tile_updates_per_frame},
+                      {"max_instances", w.max_instances},
+                      {"model_cache_bytes", w.model_cache_bytes},
+                      {"model_tile_loads_per_frame", w.model_tile_loads_per_frame}};
+    const BarrierDesc& b = scene.media.barrier;
+    media["barrier"] = {{"enabled", b.enabled},
+                        {"resolution", b.resolution},
+                        {"voxel_size", shortest(b.voxel_m)},
+                        {"inside_density", shortest(b.inside_density)},
+                        {"solid_occupancy", shortest(b.solid_occupancy)}};
+
     static constexpr const char* quality_names[] = {"low", "medium", "high", "ultra"};
     root["quality"] = quality_names[std::min(static_cast<std::uint32_t>(scene.quality), 3u)];
     root["output"] = {{"width", scene.output.width},

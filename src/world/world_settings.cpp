@@ -5,10 +5,21 @@
 #include <fmt/format.h>
 
 #include "brume/error.h"
+#include "brume/scene_keys.h"
+#include "shared/barrier.h"
 #include "shared/fog_tile.h"
 #include "voxel/fog_model_file.h"
 
 namespace brume::world {
+
+// The scene format checks a file's "media.world" and "media.barrier" with the same limits
+// (brume/scene_checks.h), so that a scene the file accepts the world accepts too.
+static_assert(scene::k_max_world_cells_per_axis == max_cells_per_axis);
+static_assert(scene::k_max_world_cells == max_cells);
+static_assert(scene::k_max_world_atlas_tiles == max_atlas_tiles);
+static_assert(scene::k_world_model_tile_bytes == voxel::FOG_TILE_PAYLOAD_BYTES);
+static_assert(scene::k_min_barrier_resolution == shd::BARRIER_MIN_RESOLUTION);
+static_assert(scene::k_max_barrier_resolution == shd::BARRIER_MAX_RESOLUTION);
 
 void check_world_settings(const WorldVolumeSettings& s, const char* where) {
     for (int a = 0; a < 3; ++a)
