@@ -2,7 +2,11 @@
 // renderer builds it (reference/voxel_fog_world.h), written for inspection (issue: "Debug
 // output"): a top-down map of the cells (own tile, shared uniform tile, empty, dropped because
 // the atlas is full), PNG slices of the decoded layers (horizontal at three heights, one
-// vertical: density, extinction on a log scale, signed distance, albedo) and a JSON summary.
+// vertical: density, extinction on a log scale, signed distance, albedo, danger class) and a
+// JSON summary; and the barrier distance field around the scene's camera, built on the CPU as
+// the GPU builds it from that world (the classify, seed and transform passes' twins,
+// world/barrier_world.h, barrier_cpu.h), as PNG slices through the camera of its two signed
+// distances and of the voxels' classes.
 #pragma once
 
 #include <cstdint>
@@ -30,8 +34,29 @@ std::uint32_t world_map_scale(glm::uvec3 cells);
 reference::WorldCellState world_column_state(const reference::VoxelFogWorld& world, std::uint32_t x,
                                              std::uint32_t z);
 
+// The danger-class slices' colours (docs/cli.md has the legend): no fog, then fog of each
+// shd::WORLD_DANGER_* class.
+inline constexpr std::uint8_t world_danger_colours[4][3] = {
+    {0, 0, 0},       // no fog
+    {70, 170, 90},   // fog of no danger
+    {240, 170, 30},  // dangerous
+    {210, 20, 30},   // deadly
+};
+// The barrier's class slices: outside both, in dangerous fog only, in deadly fog, geometry.
+inline constexpr std::uint8_t barrier_class_colours[4][3] = {
+    {24, 24, 24},
+    {240, 170, 30},
+    {210, 20, 30},
+    {128, 128, 128},
+};
+// Pixels of the barrier's distance slices on the interface: the inside voxels with an outside
+// neighbour in the slice.
+inline constexpr std::uint8_t barrier_interface_colour[3] = {0, 0, 0};
+
 struct WorldDumpOptions {
     std::string scene, out_dir;
+    // Each step after the world's build (the barrier's passes, the files), for the progress.
+    std::function<void(const std::string&)> stage;
 };
 
 struct WorldDumpReport {

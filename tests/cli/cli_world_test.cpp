@@ -1,7 +1,8 @@
 // `brume world SCENE --dump DIR` end to end: a scene of baked fog models (three spheres and a
 // box of 1400 m, taller than the grid, whose inside is uniform) built and dumped; the map's colours
-// against the allocator's cell states, the slices' sizes, the summary's counts; bad arguments
-// refused with exit 1 and nothing written.
+// against the allocator's cell states, the slices' sizes, the summary's counts; the barrier
+// around the camera of a scene inside dangerous fog; bad arguments refused with exit 1 and
+// nothing written.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -85,7 +86,7 @@ TEST(CliWorld, DumpsTheMapSlicesAndSummary) {
     EXPECT_GT(seen[int(WorldCellState::shared)], 0u) << "the box's uniform inside, seen from above";
     EXPECT_GT(seen[int(WorldCellState::empty)], 0u);
 
-    // Slices one pixel a voxel: three heights of (x, z) and one (x, y) plane, four layers each
+    // Slices one pixel a voxel: three heights of (x, z) and one (x, y) plane, five views each
     // (the three instances' cells span three layers of 240 m).
     const glm::uvec3 voxels = cells * 15u;
     std::size_t horizontal = 0, vertical = 0;
@@ -103,8 +104,8 @@ TEST(CliWorld, DumpsTheMapSlicesAndSummary) {
             EXPECT_EQ(img.height, voxels.y) << name;
         }
     }
-    EXPECT_EQ(horizontal, 3u * 4u);
-    EXPECT_EQ(vertical, 4u);
+    EXPECT_EQ(horizontal, 3u * 5u);
+    EXPECT_EQ(vertical, 5u);
 
     std::ifstream in(out / "summary.json");
     const nlohmann::json j = nlohmann::json::parse(in);
@@ -116,6 +117,86 @@ TEST(CliWorld, DumpsTheMapSlicesAndSummary) {
     EXPECT_EQ(j["memory"]["indirection_bytes"], cells.x * cells.y * cells.z * 2);
     EXPECT_EQ(j["memory"]["layers_bytes"], 4096ull * 4096ull * 5ull / 2ull);  // 2.5 B a texel
     EXPECT_GT(j["model_cache"]["loads"], 0);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// The barrier around a camera 20 m inside the surface of a dangerous sphere of 300 m, with the
+// scene's barrier settings (32^3 voxels of 4 m: +-64 m) and world grid; a deadly sphere 1.7 km
+// away, beyond the box.
+TEST(CliWorld, DumpsTheBarrierAroundTheCamera) {
+    const fs::path dir = test::cli_temp_dir("world-barrier");
+    fs::create_directories(dir / "fog");
+    assets::write_fog_model(
+        (dir / "fog/sphere.brumefog").string(),
+        test::bake_recipe_text(test::sphere_recipe(300.0, 1.0, 8.0), 16.0).model);
+    const std::string scene = (dir / "barrier.json").string();
+    std::ofstream(scene) << R"({"brume_scene": 1,
+        "camera": {"position": [0, 400, 280], "target": [0, 400, 0]},
+        "media": {
+          "fog_instances": [
+            {"model": "fog/sphere.brumefog", "position": [0, 400, 0],
+             "material": {"danger": "dangerous"}},
+            {"model": "fog/sphere.brumefog", "position": [1500, 300, -900], "scale": 0.5,
+             "material": {"danger": "deadly"}}],
+          "world": {"cells": [20, 8, 20], "origin": [-2400, -240, -2400]},
+          "barrier": {"resolution": 32, "voxel_size": 4}}})";
+    const fs::path out = dir / "dump";
+    const auto run = test::run_cli("world " + scene + " --dump " + out.string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_THAT(run.output, HasSubstr("barrier: distance transform"));  // the progress
+    EXPECT_THAT(run.output, HasSubstr("barrier: 32^3 voxels of 4 m"));  // the summary
+
+    // Two slices through the camera's voxel, three images each, one pixel a voxel; the
+    // world's slices have their danger-class view beside the others.
+    std::size_t barrier_images = 0, danger_images = 0;
+    for (const auto& e : fs::directory_iterator(out)) {
+        const std::string name = e.path().filename().string();
+        if (name.ends_with("_danger.png")) ++danger_images;
+        if (name.rfind("barrier_", 0) != 0) continue;
+        ++barrier_images;
+        const io::ImageRGBA8 img = io::read_png(e.path().string());
+        EXPECT_EQ(img.width, 32u) << name;
+        EXPECT_EQ(img.height, 32u) << name;
+    }
+    EXPECT_EQ(barrier_images, 6u);
+    EXPECT_GE(danger_images, 2u) << "one a slice, at least one horizontal and the vertical";
+    std::string horizontal;
+    for (const auto& e : fs::directory_iterator(out)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("barrier_y", 0) == 0 && name.ends_with("_classes.png")) horizontal = name;
+    }
+    ASSERT_FALSE(horizontal.empty());
+    // The camera's voxel (16, 16) is in the fog; the box's far +z edge (342 m from the centre,
+    // 42 m outside the surface, beyond the 16 m world voxels' blur) is not.
+    const io::ImageRGBA8 classes = io::read_png((out / horizontal).string());
+    const std::uint8_t* in = classes.at(16, 16);
+    const std::uint8_t* far = classes.at(16, 31);
+    EXPECT_EQ(std::vector<int>(in, in + 3),
+              std::vector<int>(barrier_class_colours[1], barrier_class_colours[1] + 3));
+    EXPECT_EQ(std::vector<int>(far, far + 3),
+              std::vector<int>(barrier_class_colours[0], barrier_class_colours[0] + 3));
+
+    std::ifstream in_summary(out / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in_summary);
+    const nlohmann::json& b = j["barrier"];
+    ASSERT_TRUE(b["enabled"].get<bool>());
+    EXPECT_EQ(j["grid"]["cells"], nlohmann::json::array({20, 8, 20})) << "the scene's grid";
+    EXPECT_EQ(b["resolution"], 32);
+    const float range = b["range_m"].get<float>();
+    EXPECT_EQ(range, 64.0f);
+    EXPECT_EQ(b["box_min_m"], nlohmann::json::array({-64.0, 336.0, 216.0}));
+    EXPECT_EQ(b["voxels"]["total"], 32 * 32 * 32);
+    EXPECT_GT(b["voxels"]["dangerous"], 0) << "the camera's side of the interface";
+    EXPECT_GT(b["voxels"]["outside"], 0) << "the far side";
+    EXPECT_EQ(b["voxels"]["deadly"], 0) << "the deadly sphere lies 1.7 km away";
+    EXPECT_EQ(b["voxels"]["geometry"], 0) << "the scene has no geometry voxelised";
+    // Inside dangerous fog: negative, at least a voxel (the inside voxels next to the interface
+    // are half a voxel from it; the camera is 20 m deep), never beyond the SNORM range.
+    const float dangerous = b["min_distance_m"]["dangerous"].get<float>();
+    EXPECT_LT(dangerous, -4.0f);
+    EXPECT_GE(dangerous, -range);
+    // No deadly voxel in the box: the field knows nothing beyond it and saturates at +range.
+    EXPECT_EQ(b["min_distance_m"]["deadly"].get<float>(), range);
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 

@@ -441,6 +441,10 @@ int main(int argc, char** argv) {
         }
         if (world_cmd->parsed()) {
             const bool tty = isatty(STDERR_FILENO);
+            world_options.stage = [](const std::string& what) {
+                std::fprintf(stderr, "world: %s\n", what.c_str());
+                std::fflush(stderr);
+            };
             const auto report = brume::run_world_dump(
                 world_options, [tty](std::uint32_t written, std::uint32_t dirty) {
                     // Every frame on a terminal, otherwise when a frame finishes the build.
