@@ -420,8 +420,9 @@ void check_supported(const Scene& scene) {
 }
 
 Result render(const Scene& scene, const Options& options) {
-    check_supported(scene);
     if (options.spp == 0) throw Error("reference: --spp must be at least 1");
+    // The media are built once, here: MediaSet::from_scene refuses what check_supported
+    // refuses (it is that check), and the world volume's voxel fog it builds is the costly part.
     const World w = make_world(scene, options);
     if (w.width == 0 || w.height == 0 || w.width > SceneLimits::max_width ||
         w.height > SceneLimits::max_height ||

@@ -311,6 +311,16 @@ TEST(Reference, RefusesWhatItCannotRender) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("not supported"), std::string::npos);
     }
+    // render() refuses it too, as it builds the media (the CLI relies on that alone).
+    Options tiny;
+    tiny.spp = 1;
+    tiny.width = tiny.height = 2;
+    try {
+        render(s, tiny);
+        FAIL() << "expected an error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("not supported"), std::string::npos);
+    }
     Scene ok = empty_scene();
     Options o;
     o.spp = 0;

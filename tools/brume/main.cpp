@@ -128,7 +128,8 @@ int run_reference(const ReferenceArgs& a) {
                      tty ? "   " : "\n");
         std::fflush(stderr);
     };
-    brume::reference::check_supported(scene);
+    // render() refuses what it cannot render (reference::check_supported) when it builds the
+    // media, before any sample: checking here too would build the world volume twice.
     // Ctrl-C from here on finishes the current pass and writes what there is (the handler
     // stays: a second Ctrl-C must not cut the files being written).
     std::signal(SIGINT, on_sigint);
