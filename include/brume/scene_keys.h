@@ -165,8 +165,8 @@ inline constexpr std::uint64_t k_world_model_tile_bytes = 4096;
 // A byte count in a JSON number: integers are exact in a double up to 2^53 (8 PiB).
 inline constexpr double k_max_exact_integer = 9007199254740992.0;
 // The barrier field (brume/barrier.h: BarrierDesc), the limits of world::check_barrier_settings
-// (asserted there too): a power of two of voxels along an edge, from 16 (the transform's
-// coarsest level) to 256 (its 10-bit packed sites).
+// (asserted equal in src/world/world_settings.cpp): a power of two of voxels along an edge, from 16
+// (the transform's coarsest level) to 256 (its 10-bit packed sites).
 inline constexpr double k_min_barrier_resolution = 16.0;
 inline constexpr double k_max_barrier_resolution = 256.0;
 // A rotation's quaternion must be unit length to this: float rounding of a normalised or
