@@ -480,7 +480,13 @@ namespace brume::reference {
 ShroudGroundFog ShroudGroundFog::from_world(const Scene& scene,
                                             const world::WorldVolumeField& field,
                                             glm::vec3 camera) {
-    const world::BarrierSettings settings;  // the context's default (VolumetricsDesc::barrier)
+    // The scene's barrier, as the demo host hands it to the context.
+    const BarrierDesc& b = scene.media.barrier;
+    world::BarrierSettings settings;
+    settings.resolution = b.resolution;
+    settings.voxel_m = b.voxel_m;
+    settings.inside_density = b.inside_density;
+    settings.solid_occupancy = b.solid_occupancy;
     const world::BarrierBox box = world::barrier_box_around(settings, camera, "shroud ground fog");
     const std::uint32_t n = box.resolution;
     const std::vector<glm::vec2> classification = world::barrier_classify_cpu(
@@ -646,16 +652,16 @@ MediaSet MediaSet::from_scene(const Scene& scene, double time_s, std::optional<g
         if (glm::length(ozone.sigma_a) > 0.0) set.media_.push_back(ozone);
     }
     if (!scene.media.fog_instances.empty()) {
-        // The world volume as the GPU builds it, at the default grid (the scene file has no
-        // key for it), written nearest the camera first as a frame's updates are.
+        // The world volume as the GPU builds it, on the scene's grid (media.world), written
+        // nearest the camera first as a frame's updates are.
         VoxelFogBuildOptions build;
         build.camera = scene.camera.position;
         // Isotropic: a fog material has no phase of its own.
         std::shared_ptr<const world::WorldVolumeField> field =
-            build_voxel_fog_world(scene, WorldVolumeSettings{}, build).field;
+            build_voxel_fog_world(scene, scene.media.world, build).field;
         set.media_.push_back(VoxelFog::from_field(field, hg_phase({})));
-        // The shroud's ground fog exists only where the world has harmful fog.
-        if (scene.media.shroud_ground_fog.enabled)
+        // The shroud's ground fog exists only where a barrier field runs.
+        if (scene.media.shroud_ground_fog.enabled && scene.media.barrier.enabled)
             set.media_.push_back(
                 ShroudGroundFog::from_world(scene, *field, camera.value_or(scene.camera.position)));
     }

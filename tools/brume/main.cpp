@@ -128,7 +128,8 @@ int run_reference(const ReferenceArgs& a) {
                      tty ? "   " : "\n");
         std::fflush(stderr);
     };
-    brume::reference::check_supported(scene);
+    // render() refuses what it cannot render (reference::check_supported) when it builds the
+    // media, before any sample: checking here too would build the world volume twice.
     // Ctrl-C from here on finishes the current pass and writes what there is (the handler
     // stays: a second Ctrl-C must not cut the files being written).
     std::signal(SIGINT, on_sigint);
@@ -441,6 +442,10 @@ int main(int argc, char** argv) {
         }
         if (world_cmd->parsed()) {
             const bool tty = isatty(STDERR_FILENO);
+            world_options.stage = [](const std::string& what) {
+                std::fprintf(stderr, "world: %s\n", what.c_str());
+                std::fflush(stderr);
+            };
             const auto report = brume::run_world_dump(
                 world_options, [tty](std::uint32_t written, std::uint32_t dirty) {
                     // Every frame on a terminal, otherwise when a frame finishes the build.
