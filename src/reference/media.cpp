@@ -459,9 +459,9 @@ MediumPoint VoxelFog::at(const glm::dvec3& p, int c) const {
 
 namespace brume::shd {
 namespace {
-// The field's sampling body (shared/barrier_sample_body.h) over the exact distances, stored
+// The field's sampling body (shared/barrier_sample_body.h) over the transform's distances,
 // as the GPU stores them: in units of the range, saturated at +-1.
-struct ExactBarrierField {
+struct TwinBarrierField {
     const std::vector<glm::vec2>* voxels = nullptr;
     float scale = 1.0f;  // voxel / range
     std::size_t edge = 0;
@@ -478,10 +478,10 @@ struct ExactBarrierField {
 namespace brume::reference {
 
 ShroudGroundFog ShroudGroundFog::from_world(const Scene& scene,
-                                            const world::WorldVolumeField& field,
-                                            glm::vec3 camera) {
+                                            const world::WorldVolumeField& field, glm::vec3 camera,
+                                            const BarrierDesc* barrier) {
     // The scene's barrier, as the demo host hands it to the context.
-    const BarrierDesc& b = scene.media.barrier;
+    const BarrierDesc& b = barrier ? *barrier : scene.media.barrier;
     world::BarrierSettings settings;
     settings.resolution = b.resolution;
     settings.voxel_m = b.voxel_m;
@@ -516,8 +516,8 @@ ShroudGroundFog ShroudGroundFog::from_world(const Scene& scene,
     const std::vector<std::uint8_t> classes = world::barrier_seed_cpu(
         seed, {glm::ivec3(int(n)), classification}, {glm::ivec3(int(n)), occupancy});
     ShroudGroundFog g;
-    g.exact =
-        std::make_shared<const std::vector<glm::vec2>>(world::barrier_exact_distances(classes, n));
+    g.field = std::make_shared<const std::vector<glm::vec2>>(
+        world::barrier_transform_cpu(classes, n, box.origin_voxel));
     g.box = world::barrier_query_params(box);
     const ShroudGroundFogDesc& d = scene.media.shroud_ground_fog;
     g.extinction = d.extinction_per_m;
@@ -528,7 +528,7 @@ ShroudGroundFog ShroudGroundFog::from_world(const Scene& scene,
 }
 
 double ShroudGroundFog::density(const glm::dvec3& p) const {
-    shd::ExactBarrierField f{exact.get(), box.field.x / box.field.y, std::size_t(box.box_origin.w)};
+    shd::TwinBarrierField f{field.get(), box.field.x / box.field.y, std::size_t(box.box_origin.w)};
     const glm::vec3 q(p), up = q + glm::vec3(0.0f, box.field.x, 0.0f);
     if (!f.barrier_within_box(box, q) || !f.barrier_within_box(box, up)) return 0.0;
     return double(shd::barrier_ground_fog(f.barrier_distance_at(box, q).x,

@@ -139,20 +139,23 @@ struct VoxelFog {
 
 // The shroud's ground fog (talk: "Barrier": "ground fog in the shroud for free"; the scene's
 // ShroudGroundFogDesc): extinction x shd::barrier_ground_fog of the barrier field around the
-// camera, here the exact Euclidean transform (world/barrier_cpu.h) of the classes the GPU
-// seeds: the world volume's classification at the voxel centres (barrier_classify_cpu) and the
-// scene's geometry there (solid where its signed distance is <= 0, as the host voxelises it).
+// camera. The field is the medium's definition, so here it is the field the GPU makes: the
+// transform's twin (world/barrier_cpu.h; its distances against the exact Euclidean transform
+// are the barrier's own tests) of the classes the GPU seeds: the world volume's
+// classification at the voxel centres (barrier_classify_cpu) and the scene's geometry there
+// (solid where its signed distance is <= 0, as the host voxelises it).
 // Read through the same sampling body as the GPU's (trilinear between voxel centres, within
 // the box). Its optical depth is 4-point Gauss-Legendre on pieces of a quarter voxel.
 struct ShroudGroundFog {
-    std::shared_ptr<const std::vector<glm::vec2>> exact;  // signed distances (voxels), x fastest
+    std::shared_ptr<const std::vector<glm::vec2>> field;  // signed distances (voxels), x fastest
     shd::BarrierQueryParams box{};                        // the field's box and range
     double extinction = 0.0, height = 2.0;
     glm::dvec3 albedo{0.9};
     Phase phase;
 
+    // `barrier`: the field's box and classification (the scene's media.barrier when null).
     static ShroudGroundFog from_world(const Scene& scene, const world::WorldVolumeField& field,
-                                      glm::vec3 camera);
+                                      glm::vec3 camera, const BarrierDesc* barrier = nullptr);
     double density(const glm::dvec3& p) const;  // in [0, 1]
     Interval clip(const Ray& ray, double t0, double t1) const;
     double optical_depth(const Ray& ray, double t0, double t1, int c) const;

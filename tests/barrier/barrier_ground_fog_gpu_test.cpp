@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <thread>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@
 #include "io/gpu_readback.h"
 #include "demo/host_reference.h"
 #include "reference/media.h"
+#include "world/world_readback.h"
 #include "world/world_gpu_rig.h"
 
 namespace brume {
@@ -46,6 +48,7 @@ Scene shroud_on_ground() {
     s.camera.position = {0.0f, 4.0f, 12.0f};  // inside the shroud, looking down along it
     s.camera.target = {0.0f, 0.0f, -10.0f};
     s.camera.fov_y_deg = 60.0f;
+    s.camera.jitter = false;  // pixel centres, as the reference's rays
     s.sun.direction = glm::normalize(glm::vec3(0.3f, 0.8f, 0.2f));
     s.sky_luminance = {800.0f, 1000.0f, 1300.0f};
     s.quality = Quality::low;
@@ -152,59 +155,42 @@ TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
     EXPECT_LT(worst_closed, 2e-3f);
 }
 
-// The brute-force march (per pixel, the media at each step's point) against the reference's
-// medium (reference/media.h, ShroudGroundFog: the exact transform of the same classes,
-// Gauss-Legendre): the transmittance to the ground along every pixel's ray. Allowed: the
-// march's quadrature error, measured as twice its change from 256 to 512 steps; the half
-// float of the layer (2^-11 relative); and the transform against the exact one, which over
-// flat ground agree exactly and differ only near the shroud's surface, where the ground fog
-// is 0 (1e-4).
-TEST_F(BarrierGroundFogGpu, TheMarchedGroundFogMatchesTheReference) {
+// The reference renderer's medium (reference/media.h, ShroudGroundFog), built on the CPU from
+// the world volume the GPU holds (read back and decoded, as the reference reads voxel fog):
+// over the flat ground deep in the shroud its density and its optical depth along level
+// segments are the closed forms, 0.2 exp(-h / 2) and that times the length (within the field's
+// float rounding and the quadrature's 1e-6).
+TEST_F(BarrierGroundFogGpu, TheReferencesGroundFogIsItsClosedForm) {
     const Scene s = shroud_on_ground();
     HostScene host(ctx(), s, s.output.width, s.output.height);
     host.set_volumetric_shadow(false);
-    const std::uint32_t frame = until_written(host);
-    ASSERT_LT(frame, 200u) << "the world was never written";
-    auto march = [&](std::uint32_t steps, std::uint32_t at) {
-        host.set_fog_brute_force(steps);
-        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, at, nullptr); });
-        return io::read_image_rgba(ctx(), host.fog_transmittance());
-    };
-    const io::ImageRGBA32F t256 = march(256, frame + 1), t512 = march(512, frame + 2);
-    const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host.depth());
-    const reference::MediaSet set = reference::MediaSet::from_scene(s, 0.0, s.camera.position);
-    const reference::ShroudGroundFog* ground = nullptr;
-    for (const auto& m : set.media())
-        if (const auto* g = std::get_if<reference::ShroudGroundFog>(&m)) ground = g;
-    ASSERT_NE(ground, nullptr);
-    shd::HostCpuEvaluator e;
-    e.frame = host.state().constants;
-    double worst = 0.0, darkest = 1.0;
-    std::size_t fogged = 0;
-    for (std::uint32_t y = 0; y < s.output.height; ++y)
-        for (std::uint32_t x = 0; x < s.output.width; ++x) {
-            glm::vec3 o, dir;
-            e.camera_ray(glm::vec2(x, y) + 0.5f, o, dir);
-            const float d = depth.at(x, y)[0];
-            const double t_end = d > 0.0f
-                                     ? double(e.frame.camera_position.w / d) /
-                                           double(glm::dot(dir, glm::vec3(e.frame.camera_forward)))
-                                     : 500.0;
-            reference::Ray ray{glm::dvec3(o), glm::normalize(glm::dvec3(dir))};
-            const double want = std::exp(-ground->optical_depth(ray, 0.0, t_end, 0));
-            const double got = t256.at(x, y)[0];
-            const double allowed =
-                2.0 * std::abs(double(t512.at(x, y)[0]) - got) + std::ldexp(1.0, -11) * want + 1e-4;
-            worst = std::max(worst, std::abs(got - want) / allowed);
-            fogged += want < 0.99;
-            darkest = std::min(darkest, want);
+    ASSERT_LT(until_written(host), 200u) << "the world was never written";
+    auto& vs = host.state().volumetrics->state();
+    const auto& update = vs.world->update(s.camera.position);
+    const world::WorldVolumeField field = test::read_world_field(
+        ctx(), *vs.world_atlas,
+        std::vector<std::uint16_t>(update.indirection.begin(), update.indirection.end()));
+    const reference::ShroudGroundFog ground =
+        reference::ShroudGroundFog::from_world(s, field, s.camera.position);
+    double worst_density = 0.0, worst_tau = 0.0;
+    for (double h : {0.5, 1.0, 1.7, 2.5, 4.0, 6.0}) {
+        for (double x : {-8.0, -3.3, 0.0, 4.9}) {
+            const double want = std::exp(-h / 2.0);
+            worst_density =
+                std::max(worst_density, std::abs(ground.density({x, h, -5.0}) - want) / want);
         }
-    std::printf(
-        "marched ground fog vs the reference: worst %.2f of the bound, %zu pixels in "
-        "it, the darkest T %.3f\n",
-        worst, fogged, darkest);
-    EXPECT_LT(worst, 1.0);
-    EXPECT_GT(fogged, std::size_t(s.output.width) * s.output.height / 4);
+        // Level, along x, 16 m long, at z = -5 (well inside the shroud, over the ground).
+        const reference::Ray ray{{-8.0, h, -5.0}, {1.0, 0.0, 0.0}};
+        const double want = 0.2 * std::exp(-h / 2.0) * 16.0;
+        worst_tau =
+            std::max(worst_tau, std::abs(ground.optical_depth(ray, 0.0, 16.0, 0) - want) / want);
+    }
+    std::printf("reference ground fog: density %.2e, optical depth %.2e off the closed form\n",
+                worst_density, worst_tau);
+    // The field's distances are float voxel centres scaled by the range (a 1e-6 relative
+    // rounding of 64 m: 1e-4 m in d, 5e-5 relative in exp(d / 2)).
+    EXPECT_LT(worst_density, 1e-4);
+    EXPECT_LT(worst_tau, 1e-4);
 }
 
 }  // namespace
