@@ -421,9 +421,9 @@ inline constexpr Key k_capsule[] = {
 
 inline constexpr Key k_media[] = {
     nullable(object("height_fog", "height_fog")),
-    nullable(object("shroud_ground_fog", "shroud_ground_fog")),
     array("volumes", "medium_box medium_sphere", closed(0.0, SceneLimits::max_medium_volumes)),
     array("fog_instances", "fog_instance", closed(0.0, SceneLimits::max_fog_instances)),
+    nullable(object("shroud_ground_fog", "shroud_ground_fog")),
     object("world", "world_volume"),
     object("barrier", "barrier"),
 };

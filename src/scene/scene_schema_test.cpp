@@ -311,6 +311,8 @@ TEST(SceneSchema, EveryAcceptedKeyIsRead) {
       "media": {
         "height_fog": {"density": 0.02, "falloff": 0.05, "base_height": -3.5, "albedo": [0.9, 0.8, 0.7],
                        "phase": {"g0": 0.6, "g1": -0.2, "w": 0.3}},
+        "shroud_ground_fog": {"extinction": 0.1, "height": 1.5, "albedo": [0.8, 0.8, 0.9],
+                              "phase": {"g0": 0.3}},
         "volumes": [
           {"shape": "box", "center": [1, 2, 3], "half_extents": [4, 5, 6], "rotation_y": -45, "density": 2,
            "falloff": 0.5, "scattering": [0.1, 0.2, 0.3], "absorption": [0.01, 0.02, 0.03],
