@@ -419,10 +419,10 @@ VoxelFog VoxelFog::from_field(std::shared_ptr<const world::WorldVolumeField> fie
     return v;
 }
 
-Interval VoxelFog::clip(const Ray& ray, double t0, double t1) const {
-    const shd::GpuWorldVolume& w = field->constants();
-    const glm::dvec3 lo(w.origin_cell),
-        hi = lo + glm::dvec3(glm::uvec3(w.cells)) * double(w.origin_cell.w);
+namespace {
+// [t0, t1] clipped to the axis-aligned box [lo, hi] (slabs).
+Interval clip_to_box(const Ray& ray, const glm::dvec3& lo, const glm::dvec3& hi, double t0,
+                     double t1) {
     for (int a = 0; a < 3; ++a) {
         if (ray.d[a] == 0.0) {
             if (ray.o[a] < lo[a] || ray.o[a] > hi[a]) return {};
@@ -433,6 +433,14 @@ Interval VoxelFog::clip(const Ray& ray, double t0, double t1) const {
         t1 = std::min(t1, std::max(ta, tb));
     }
     return {t0, t1};
+}
+}  // namespace
+
+Interval VoxelFog::clip(const Ray& ray, double t0, double t1) const {
+    const shd::GpuWorldVolume& w = field->constants();
+    const glm::dvec3 lo(w.origin_cell),
+        hi = lo + glm::dvec3(glm::uvec3(w.cells)) * double(w.origin_cell.w);
+    return clip_to_box(ray, lo, hi, t0, t1);
 }
 
 double VoxelFog::optical_depth(const Ray& ray, double t0, double t1, int) const {
@@ -541,16 +549,7 @@ Interval ShroudGroundFog::clip(const Ray& ray, double t0, double t1) const {
     const double v = box.field.x;
     const glm::dvec3 lo = glm::dvec3(glm::ivec3(box.box_origin)) * v;
     const glm::dvec3 hi = lo + glm::dvec3(double(box.box_origin.w) * v) - glm::dvec3(0.0, v, 0.0);
-    for (int a = 0; a < 3; ++a) {
-        if (ray.d[a] == 0.0) {
-            if (ray.o[a] < lo[a] || ray.o[a] > hi[a]) return {};
-            continue;
-        }
-        const double ta = (lo[a] - ray.o[a]) / ray.d[a], tb = (hi[a] - ray.o[a]) / ray.d[a];
-        t0 = std::max(t0, std::min(ta, tb));
-        t1 = std::min(t1, std::max(ta, tb));
-    }
-    return {t0, t1};
+    return clip_to_box(ray, lo, hi, t0, t1);
 }
 
 double ShroudGroundFog::optical_depth(const Ray& ray, double t0, double t1, int) const {

@@ -19,6 +19,7 @@
 #include "world/barrier_cpu.h"
 #include "world/barrier_field.h"
 #include "world/world_gpu_rig.h"
+#include "world/world_host.h"
 #include "world/world_readback.h"
 
 namespace brume {
@@ -60,13 +61,7 @@ namespace {
 class BarrierContextGpu : public test::GpuTest {};
 
 TEST_F(BarrierContextGpu, AScenesDangerousFogAnswersGameplaysPoints) {
-    const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / "brume-barrier-context";
-    std::filesystem::create_directories(folder);
-    const std::string model_path = (folder / "shroud.brumefog").string();
-    // A soft sphere of radius 30 m (density 0.9 inside, a 6 m falloff), baked at 4 m.
-    assets::write_fog_model(model_path,
-                            test::bake_recipe_text(test::soft_sphere_recipe(30.0), 4.0).model);
+    const std::string model_path = test::write_sphere_model("barrier-context", 30.0, 4.0);
     Scene s;
     s.source = "<barrier context>";
     s.geometry.terrain.enabled = false;
@@ -82,13 +77,7 @@ TEST_F(BarrierContextGpu, AScenesDangerousFogAnswersGameplaysPoints) {
     HostScene host(ctx(), s, 32, 32);
     VolumetricsContext& vc = *host.state().volumetrics;
     ASSERT_TRUE(vc.has_fog_world());
-    std::uint32_t frame = 0;
-    for (; frame < 200; ++frame) {
-        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        const FogWorldStats st = vc.fog_world().stats();
-        if (st.dirty_cells == 0 && st.own_tiles + st.uniform_cells > 0) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    std::uint32_t frame = test::frames_until_world_written(host);
     ASSERT_LT(frame, 200u) << "the world was never written";
 
     // The sphere's centre, 20 m in (10 m from its surface), the camera (15 m outside it), a

@@ -21,7 +21,7 @@
 #include "demo/host_reference.h"
 #include "reference/media.h"
 #include "world/world_readback.h"
-#include "world/world_gpu_rig.h"
+#include "world/world_host.h"
 
 namespace brume {
 namespace {
@@ -31,12 +31,7 @@ class BarrierGroundFogGpu : public test::GpuTest {};
 // A dangerous shroud (a soft sphere of radius 40 m, its centre 10 m up) on flat ground, its
 // ground fog on, the camera inside it looking down along the ground.
 Scene shroud_on_ground() {
-    const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / "brume-barrier-ground-fog";
-    std::filesystem::create_directories(folder);
-    const std::string model_path = (folder / "shroud.brumefog").string();
-    assets::write_fog_model(model_path,
-                            test::bake_recipe_text(test::soft_sphere_recipe(40.0), 4.0).model);
+    const std::string model_path = test::write_sphere_model("barrier-ground-fog", 40.0, 4.0);
     Scene s;
     s.source = "<shroud ground fog>";
     s.geometry.terrain.enabled = false;
@@ -65,25 +60,12 @@ Scene shroud_on_ground() {
     return s;
 }
 
-// Runs frames until the world is written (its model tiles load on a thread).
-std::uint32_t until_written(HostScene& host) {
-    VolumetricsContext& vc = *host.state().volumetrics;
-    std::uint32_t frame = 0;
-    for (; frame < 200; ++frame) {
-        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        const FogWorldStats st = vc.fog_world().stats();
-        if (st.dirty_cells == 0 && st.own_tiles + st.uniform_cells > 0) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return frame;
-}
-
 TEST_F(BarrierGroundFogGpu, FroxelsHoldTheGroundFogOfTheBarrierField) {
     const Scene s = shroud_on_ground();
     HostScene host(ctx(), s, s.output.width, s.output.height);
     host.set_volumetric_shadow(false);
     VolumetricsContext& vc = *host.state().volumetrics;
-    const std::uint32_t frame = until_written(host);
+    const std::uint32_t frame = test::frames_until_world_written(host);
     ASSERT_LT(frame, 200u) << "the world was never written";
     // One frame more without history, so that populate is a plain evaluation.
     host.reset_history();
@@ -164,7 +146,7 @@ TEST_F(BarrierGroundFogGpu, TheReferencesGroundFogIsItsClosedForm) {
     const Scene s = shroud_on_ground();
     HostScene host(ctx(), s, s.output.width, s.output.height);
     host.set_volumetric_shadow(false);
-    ASSERT_LT(until_written(host), 200u) << "the world was never written";
+    ASSERT_LT(test::frames_until_world_written(host), 200u) << "the world was never written";
     auto& vs = host.state().volumetrics->state();
     const auto& update = vs.world->update(s.camera.position);
     const world::WorldVolumeField field = test::read_world_field(

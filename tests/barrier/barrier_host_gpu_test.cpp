@@ -17,7 +17,7 @@
 #include "context/volumetrics_state.h"
 #include "demo/host_reference.h"
 #include "demo/host_state.h"
-#include "world/world_gpu_rig.h"
+#include "world/world_host.h"
 
 namespace brume {
 namespace {
@@ -25,12 +25,7 @@ namespace {
 class BarrierHostGpu : public test::GpuTest {};
 
 TEST_F(BarrierHostGpu, GroundUnderAShroudIsItsNearestInterface) {
-    const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / "brume-barrier-host";
-    std::filesystem::create_directories(folder);
-    const std::string model_path = (folder / "shroud.brumefog").string();
-    assets::write_fog_model(model_path,
-                            test::bake_recipe_text(test::soft_sphere_recipe(40.0), 4.0).model);
+    const std::string model_path = test::write_sphere_model("barrier-host", 40.0, 4.0);
     Scene s;
     s.source = "<barrier host>";
     s.geometry.terrain.enabled = false;
@@ -53,13 +48,7 @@ TEST_F(BarrierHostGpu, GroundUnderAShroudIsItsNearestInterface) {
     s.media.fog_instances = {shroud};
     HostScene host(ctx(), s, 32, 32);
     VolumetricsContext& vc = *host.state().volumetrics;
-    std::uint32_t frame = 0;
-    for (; frame < 200; ++frame) {
-        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        const FogWorldStats st = vc.fog_world().stats();
-        if (st.dirty_cells == 0 && st.own_tiles + st.uniform_cells > 0) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    const std::uint32_t frame = test::frames_until_world_written(host);
     ASSERT_LT(frame, 200u) << "the world was never written";
 
     // The occupancy against its twin: the same signed distance at the same texel centres,

@@ -20,6 +20,7 @@
 #include "shadow/shadow_readback.h"
 #include "shadow/shadow_volume.h"
 #include "world/world_gpu_rig.h"
+#include "world/world_host.h"
 #include "world/world_readback.h"
 
 namespace brume {
@@ -127,12 +128,7 @@ TEST_F(ShadowWorld, SweptVoxelFogMatchesTheFieldsOpticalDepth) {
 // second derivative per axis, the soft blob's shadow is smooth), the 8-frame lattice (0.02)
 // and the AOV's half float.
 TEST_F(ShadowWorld, AScenesVoxelFogShadowsTheGround) {
-    const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / "brume-shadow-world";
-    std::filesystem::create_directories(folder);
-    const std::string model_path = (folder / "blob.brumefog").string();
-    assets::write_fog_model(model_path,
-                            test::bake_recipe_text(test::soft_sphere_recipe(45.0), 8.0).model);
+    const std::string model_path = test::write_sphere_model("shadow-world", 45.0, 8.0);
     Scene s;
     s.source = "<voxel fog shadow>";
     s.geometry.terrain.enabled = false;
@@ -156,13 +152,7 @@ TEST_F(ShadowWorld, AScenesVoxelFogShadowsTheGround) {
     HostScene host(ctx(), s, 64, 64);
     VolumetricsContext& vc = *host.state().volumetrics;
     ASSERT_TRUE(vc.has_fog_world());
-    std::uint32_t frame = 0;
-    for (; frame < 200; ++frame) {
-        test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame, nullptr); });
-        const FogWorldStats st = vc.fog_world().stats();
-        if (st.dirty_cells == 0 && st.own_tiles + st.uniform_cells > 0) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    const std::uint32_t frame = test::frames_until_world_written(host);
     ASSERT_LT(frame, 200u) << "the world was never written";
     for (std::uint32_t i = 1; i <= 8; ++i)
         test::submit_and_wait(

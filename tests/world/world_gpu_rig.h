@@ -20,6 +20,7 @@
 #include "world/tile_composite_cpu.h"
 #include "world/tile_update_pass.h"
 #include "world/world_atlas.h"
+#include "world/world_readback.h"
 #include "world/world_volume_field.h"
 
 namespace brume::test {
@@ -135,19 +136,7 @@ struct WorldRig {
 
     // The blocks of a BC image, read back whole.
     std::vector<std::uint8_t> read_blocks(gpu::Image& image, std::uint32_t block_bytes) {
-        const auto& d = image.desc();
-        const std::uint64_t bytes =
-            std::uint64_t(d.width / 4) * (d.height / 4) * d.depth * block_bytes;
-        gpu::Buffer out =
-            gpu::Buffer::create(ctx, "world blocks readback", bytes, 0, gpu::MemoryUse::readback);
-        submit_and_wait([&](VkCommandBuffer cmd) {
-            gpu::Recorder rec(ctx, cmd);
-            rec.copy_image_to_buffer(image, out);
-            rec.make_host_visible(out);
-        });
-        std::vector<std::uint8_t> v(bytes);
-        std::memcpy(v.data(), out.mapped(), bytes);
-        return v;
+        return test::read_blocks(ctx, image, block_bytes);
     }
 
     world::WorldLayers read_layers() {
