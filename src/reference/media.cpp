@@ -468,7 +468,7 @@ MediumPoint VoxelFog::at(const glm::dvec3& p, int c) const {
 namespace brume::shd {
 namespace {
 // The field's sampling body (shared/barrier_sample_body.h) over the transform's distances,
-// as the GPU stores them: in units of the range, saturated at +-1.
+// as the GPU stores them: SNORM16 of the range (world::barrier_snorm16, saturated at +-1).
 struct TwinBarrierField {
     const std::vector<glm::vec2>* voxels = nullptr;
     float scale = 1.0f;  // voxel / range
@@ -476,7 +476,9 @@ struct TwinBarrierField {
     vec2 br_barrier_field_texel(ivec3 v) const {
         const glm::vec2 d =
             (*voxels)[(std::size_t(v.z) * edge + std::size_t(v.y)) * edge + std::size_t(v.x)];
-        return glm::clamp(d * scale, glm::vec2(-1.0f), glm::vec2(1.0f));
+        return vec2(float(world::barrier_snorm16(d.x, scale)),
+                    float(world::barrier_snorm16(d.y, scale))) /
+               BARRIER_SNORM_STEPS;
     }
 #include "shared/barrier_sample_body.h"
 };

@@ -175,5 +175,84 @@ TEST_F(BarrierGroundFogGpu, TheReferencesGroundFogIsItsClosedForm) {
     EXPECT_LT(worst_tau, 1e-4);
 }
 
+// The brute-force march (per pixel, 256 steps over the froxel volume's depth distribution up
+// to the pixel's depth, the media at each step's midpoint) against the reference's medium
+// over the same world field: the transmittance to the ground along every pixel's ray. The
+// midpoint rule's error on a step is at most its length times the range of the extinction
+// over it (the integrand has kinks and steps: trilinear voxels, the ground fog's saturate,
+// the box's faces, so no higher order holds); the reference's extinction sampled at 17 points
+// a step gives that range. Beyond it: the layer's half float (2^-10 relative: lavapipe
+// truncates) and 1e-4.
+TEST_F(BarrierGroundFogGpu, TheMarchedGroundFogMatchesTheReference) {
+    const Scene s = shroud_on_ground();
+    HostScene host(ctx(), s, s.output.width, s.output.height);
+    host.set_volumetric_shadow(false);
+    const std::uint32_t frame = test::frames_until_world_written(host);
+    ASSERT_LT(frame, 200u) << "the world was never written";
+    const std::uint32_t steps = 256;
+    host.set_fog_brute_force(steps);
+    test::submit_and_wait([&](VkCommandBuffer cmd) { host.record_frame(cmd, frame + 1, nullptr); });
+    const io::ImageRGBA32F marched = io::read_image_rgba(ctx(), host.fog_transmittance());
+    const io::ImageRGBA32F depth = io::read_image_rgba(ctx(), host.depth());
+    auto& vs = host.state().volumetrics->state();
+    const shd::FroxelConstants k = vs.froxels->constants();
+    const auto& update = vs.world->update(s.camera.position);
+    const world::WorldVolumeField field = test::read_world_field(
+        ctx(), *vs.world_atlas,
+        std::vector<std::uint16_t>(update.indirection.begin(), update.indirection.end()));
+    const reference::ShroudGroundFog ground =
+        reference::ShroudGroundFog::from_world(s, field, s.camera.position);
+    double worst = 0.0, darkest = 1.0, widest = 0.0;
+    std::size_t compared = 0, fogged = 0;
+    for (std::uint32_t y = 0; y < s.output.height; ++y)
+        for (std::uint32_t x = 0; x < s.output.width; ++x) {
+            const float d = depth.at(x, y)[0];
+            if (!(d > 0.0f)) continue;  // the sky: nothing ends the ray in the box
+            // The march's ray and steps (froxel/brute_force_march.comp).
+            const glm::vec2 centre = glm::vec2(x, y) + 0.5f;
+            const glm::vec3 dir = shd::froxel_pixel_ray(k, centre);
+            const double metres_per_depth =
+                1.0 / double(glm::dot(dir, glm::vec3(k.camera_forward)));
+            const float z_end = std::clamp(
+                shd::froxel_z01_from_depth(k.depth, shd::froxel_scene_depth(k, centre, d)), 0.0f,
+                1.0f);
+            const reference::Ray ray{glm::dvec3(k.camera_position), glm::dvec3(dir)};
+            double tau = 0.0, slack = 0.0;
+            for (std::uint32_t i = 0; i < steps; ++i) {
+                const double t0 =
+                    double(shd::froxel_slice_depth(k, z_end * float(i) / float(steps))) *
+                    metres_per_depth;
+                const double t1 =
+                    double(shd::froxel_slice_depth(k, z_end * float(i + 1) / float(steps))) *
+                    metres_per_depth;
+                tau += ground.optical_depth(ray, t0, t1, 0);
+                double lo = 1e30, hi = -1e30;
+                for (int j = 0; j <= 16; ++j) {
+                    const double sigma = ground.at(ray.at(t0 + (t1 - t0) * j / 16.0), 0).sigma_t();
+                    lo = std::min(lo, sigma);
+                    hi = std::max(hi, sigma);
+                }
+                slack += (t1 - t0) * (hi - lo);
+            }
+            const double want = std::exp(-tau);
+            const double got = marched.at(x, y)[0];
+            // |exp(-a) - exp(-b)| <= max(exp(-a), exp(-b)) |a - b|.
+            const double allowed =
+                std::exp(-tau + slack) * slack + std::ldexp(1.0, -10) * want + 1e-4;
+            worst = std::max(worst, std::abs(got - want) / allowed);
+            widest = std::max(widest, allowed);
+            ++compared;
+            fogged += want < 0.99;
+            darkest = std::min(darkest, want);
+        }
+    std::printf(
+        "marched ground fog vs the reference: worst %.2f of the bound over %zu ground "
+        "pixels (%zu in the fog, the darkest T %.3f, the widest bound %.4f)\n",
+        worst, compared, fogged, darkest, widest);
+    EXPECT_LT(worst, 1.0);
+    EXPECT_GT(compared, std::size_t(s.output.width) * s.output.height / 4);
+    EXPECT_GT(fogged, compared / 2);
+}
+
 }  // namespace
 }  // namespace brume
