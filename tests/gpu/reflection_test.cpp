@@ -78,7 +78,7 @@ TEST(Reflection, NamesEachBindingByItsVariableOrElseItsBlockTypeInSnakeCase) {
         binding_names(reflect_spirv(find_shader("froxel/populate"), "populate")),
         ElementsAre("froxel", "volumes", "lights", "sky", "cascades", "prev_media", "prev_radiance",
                     "out_media", "out_radiance", "out_phase", "bins", "bin_entries", "density",
-                    "prev_phase", "shadow_volume", "shadow_optical_depth"));
+                    "prev_phase", "shadow_volume", "shadow_optical_depth", "ground_fog_field"));
 }
 
 TEST(Reflection, SnakeCaseOfBlockTypeNames) {
