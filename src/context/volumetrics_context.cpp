@@ -347,7 +347,8 @@ static void begin_frame(VolumetricsState& s, const VolumetricsFrame& frame) {
         source.indirection = &s.world_atlas->indirection();
         source.density = &s.world_atlas->density_layer();
         source.material = &s.world_atlas->material_layer();
-        source.any_harmful = s.world->stats().harmful_instances > 0;
+        // A counter, not stats(): that walks every instance.
+        source.any_harmful = s.world->state().instances.harmful_count() > 0;
         const BarrierGeometry& g = frame.barrier_geometry;
         const world::BarrierVolume occupancy{g.occupancy, g.origin_m, g.texel_m};
         // Generated again when the world was written, the geometry's revision changed, or the

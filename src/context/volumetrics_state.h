@@ -17,6 +17,7 @@
 #include "gpu/recorder.h"
 #include "shadow/shadow_volume.h"
 #include "world/barrier_field.h"
+#include "world/world_state.h"
 #include "world/tile_update_pass.h"
 #include "world/world_atlas.h"
 #include "shared/depth_convention.h"

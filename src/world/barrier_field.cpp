@@ -303,7 +303,9 @@ void BarrierField::declare(core::FrameGraph& graph, BarrierFogSource source) {
 }
 
 void BarrierField::decide(bool changed, std::initializer_list<const void*> images) {
-    std::vector<std::byte> inputs;
+    // Built in a kept buffer: no allocation in a frame once it has its size.
+    std::vector<std::byte>& inputs = next_inputs_;
+    inputs.clear();
     auto add = [&](const void* p, std::size_t bytes) {
         const auto* b = static_cast<const std::byte*>(p);
         inputs.insert(inputs.end(), b, b + bytes);
@@ -314,7 +316,7 @@ void BarrierField::decide(bool changed, std::initializer_list<const void*> image
     for (const void* image : images) add(&image, sizeof(image));
     generate_ = changed || !generated_ || inputs != inputs_;
     if (generate_) {
-        inputs_ = std::move(inputs);
+        inputs_.swap(inputs);
         generated_ = true;
         ++generated_frames_;
     }

@@ -179,7 +179,8 @@ private:
     bool no_fog_ = false;     // ... and it is the constant of no harmful fog (a clear)
     bool generated_ = false;  // the field holds a generated frame (since declare)
     std::uint64_t generated_frames_ = 0;
-    std::vector<std::byte> inputs_;  // what the field was last generated from (decide())
+    std::vector<std::byte> inputs_;       // what the field was last generated from (decide())
+    std::vector<std::byte> next_inputs_;  // this frame's, compared with inputs_
     shd::BarrierSeedParams seed_{};
     shd::BarrierClassifyParams classify_{};
     BarrierWorldSource world_{};

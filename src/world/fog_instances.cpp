@@ -141,6 +141,7 @@ InstanceChange FogInstances::spawn(const FogInstanceDesc& desc, const std::strin
     s.warned_outside = false;
     records_[slot] = InstanceRecord{model, s.placement.world_to_model, desc.scale, desc.material};
     ++live_;
+    harmful_ += desc.material.danger != DangerClass::none;
     id = id_of(slot);
     warn_if_clipped(slot, who == where ? who : name(id));
     return {slot, CellBox{}, s.placement.cells};
@@ -169,6 +170,8 @@ InstanceChange FogInstances::move(FogInstanceId id, glm::vec3 position, glm::qua
 InstanceChange FogInstances::set_material(FogInstanceId id, const FogMaterial& material) {
     const std::uint32_t slot = slot_of(id);
     scene::check(material, scene::Under(scene::detail::FieldReport(name(id)), {"material"}));
+    harmful_ -= slots_[slot].desc.material.danger != DangerClass::none;
+    harmful_ += material.danger != DangerClass::none;
     slots_[slot].desc.material = material;
     records_[slot].material = material;
     return {slot, slots_[slot].placement.cells, slots_[slot].placement.cells};
@@ -179,6 +182,7 @@ InstanceChange FogInstances::remove(FogInstanceId id) {
     Slot& s = slots_[slot];
     const CellBox before = s.placement.cells;
     cache_.release_model(records_[slot].model);
+    harmful_ -= s.desc.material.danger != DangerClass::none;
     s.live = false;
     s.desc = FogInstanceDesc{};
     free_slots_.push_back(slot);

@@ -70,6 +70,8 @@ public:
     std::uint32_t slot_of(FogInstanceId id) const;
     bool contains(FogInstanceId id) const;
     std::uint32_t live_count() const { return live_; }
+    // Of them, those of a dangerous or deadly material (the barrier field has fog to find).
+    std::uint32_t harmful_count() const { return harmful_; }
     std::uint32_t slot_count() const { return std::uint32_t(slots_.size()); }
     bool live(std::uint32_t slot) const { return slots_[slot].live; }
     FogInstanceId id_of(std::uint32_t slot) const;
@@ -101,6 +103,7 @@ private:
     std::vector<InstanceRecord> records_;
     std::vector<std::uint32_t> free_slots_;
     std::uint32_t live_ = 0;
+    std::uint32_t harmful_ = 0;
 };
 
 }  // namespace brume::world

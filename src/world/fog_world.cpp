@@ -111,9 +111,7 @@ FogWorldStats FogWorld::stats() const {
     const world::WorldState& s = *state_;
     FogWorldStats out;
     out.instances = s.instances.live_count();
-    for (std::uint32_t i = 0; i < s.instances.slot_count(); ++i)
-        out.harmful_instances +=
-            s.instances.live(i) && s.instances.desc(i).material.danger != DangerClass::none;
+    out.harmful_instances = s.instances.harmful_count();
     out.models = s.cache.model_count();
     out.allocated_tiles = s.grid.allocated_tiles();
     out.own_tiles = s.grid.own_tiles();

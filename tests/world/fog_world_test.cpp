@@ -87,6 +87,31 @@ TEST_F(FogWorldTest, IdsAreStableAndNeverReused) {
     EXPECT_EQ(world.stats().models, 1u) << "one file for every instance of it";
 }
 
+// The harmful instances (the barrier's "is there fog to find") are counted as spawns,
+// material changes and removals make them, and a refused change leaves the count.
+TEST_F(FogWorldTest, HarmfulInstancesAreCounted) {
+    FogWorld world(small_world());
+    FogInstanceDesc dangerous = desc();
+    dangerous.material.danger = DangerClass::dangerous;
+    const FogInstanceId a = world.spawn(desc());
+    const FogInstanceId b = world.spawn(dangerous);
+    EXPECT_EQ(world.stats().harmful_instances, 1u);
+    FogMaterial deadly;
+    deadly.danger = DangerClass::deadly;
+    world.set_material(a, deadly);
+    EXPECT_EQ(world.stats().harmful_instances, 2u);
+    world.set_material(b, desc().material);
+    EXPECT_EQ(world.stats().harmful_instances, 1u);
+    FogMaterial bad = deadly;
+    bad.extinction_per_m = -1.0f;
+    EXPECT_THROW(world.set_material(b, bad), Error);
+    EXPECT_EQ(world.stats().harmful_instances, 1u);
+    world.remove(a);
+    EXPECT_EQ(world.stats().harmful_instances, 0u);
+    world.clear();
+    EXPECT_EQ(world.stats().harmful_instances, 0u);
+}
+
 TEST_F(FogWorldTest, RefusedSpawnsNameTheFieldAndChangeNothing) {
     FogWorld world(small_world());
     world.spawn(desc());
