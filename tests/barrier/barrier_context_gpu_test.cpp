@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/fog_model_writer.h"
+#include "barrier/barrier_field_sampler.h"
 #include "brume/host_scene.h"
 #include "context/volumetrics_state.h"
 #include "demo/host_state.h"
@@ -36,19 +37,6 @@ struct ExactSampler {
         const glm::vec2 d =
             (*voxels)[(std::size_t(v.z) * n + std::size_t(v.y)) * n + std::size_t(v.x)];
         return glm::clamp(d * scale, vec2(-1.0f), vec2(1.0f));
-    }
-#include "shared/barrier_sample_body.h"
-};
-
-// The query's sampling body over a read-back field (as the queries' own test reads it).
-struct FieldSampler {
-    BarrierQueryParams query{};
-    const std::vector<glm::i16vec2>* texels = nullptr;
-    vec2 br_barrier_field_texel(ivec3 v) const {
-        const auto n = std::size_t(query.box_origin.w);
-        const glm::i16vec2 t =
-            (*texels)[(std::size_t(v.z) * n + std::size_t(v.y)) * n + std::size_t(v.x)];
-        return glm::max(vec2(t) / BARRIER_SNORM_STEPS, vec2(-1.0f));
     }
 #include "shared/barrier_sample_body.h"
 };

@@ -6,29 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "barrier/barrier_field_sampler.h"
 #include "barrier/barrier_gpu.h"
 #include "world/barrier_cpu.h"
 
 namespace brume {
-namespace shd {
-namespace {
-
-// The query's sampling body over a read-back field.
-struct FieldSampler {
-    BarrierQueryParams query{};
-    const std::vector<glm::i16vec2>* texels = nullptr;
-    vec2 br_barrier_field_texel(ivec3 v) const {
-        const auto n = std::size_t(query.box_origin.w);
-        const glm::i16vec2 t =
-            (*texels)[(std::size_t(v.z) * n + std::size_t(v.y)) * n + std::size_t(v.x)];
-        return glm::max(vec2(t) / BARRIER_SNORM_STEPS, vec2(-1.0f));
-    }
-#include "shared/barrier_sample_body.h"
-};
-
-}  // namespace
-}  // namespace shd
-
 namespace {
 
 class BarrierQueryGpu : public test::GpuTest {
